@@ -1,0 +1,28 @@
+# engine: the Scene, neighbour search, one time step, the protocol and the run's files.
+add_library(crumble_engine STATIC
+  src/neighbors/neighbor_grid.cpp
+  src/engine/engine.cpp
+  src/engine/scene_build.cpp
+  src/protocol/measure.cpp
+  src/protocol/stages.cpp
+  src/io/run_output.cpp)
+target_link_libraries(crumble_engine PUBLIC crumble_core crumble_bond crumble_breakage crumble_specimen)
+
+if(CRUMBLE_TESTS)
+  crumble_test(test_contact_linear SOURCES tests/property/test_contact_linear.cpp LIBS crumble_core)
+endif()
+
+if(CRUMBLE_TESTS)
+  crumble_test(test_analytic SOURCES validation/test_analytic.cpp
+               LIBS crumble_engine crumble_io)
+  target_include_directories(test_analytic PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+endif()
+
+if(CRUMBLE_TESTS)
+  crumble_test(test_determinism SOURCES tests/golden/test_determinism.cpp LIBS crumble_engine)
+  target_include_directories(test_determinism PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+endif()
+
+# Benchmark (not a ctest test): ns per ball-step on a dense pressed pack.
+add_executable(bench_engine validation/bench/bench_engine.cpp)
+target_link_libraries(bench_engine PRIVATE crumble_engine)

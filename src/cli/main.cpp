@@ -1,0 +1,266 @@
+// crumble: the command line (SPEC 8).
+//   crumble run SCENE.toml [--out DIR] [--set KEY=VALUE ...]
+//   crumble check SCENE.toml [--set KEY=VALUE ...]
+//   crumble analyze FRAME.vtp [--density RHO]
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "breakage/psd.hpp"
+#include "engine/scene_build.hpp"
+#include "io/run_output.hpp"
+#include "io/scene_toml.hpp"
+#ifdef CRUMBLE_HAVE_VTK
+#include "io/vtk_frames.hpp"
+#include "io/vtk_read.hpp"
+#endif
+
+using namespace crumble;
+
+namespace {
+
+std::uint64_t fnv1a(const std::string& text, std::uint64_t h = 1469598103934665603ull) {
+  for (unsigned char c : text) { h ^= c; h *= 1099511628211ull; }
+  return h;
+}
+
+std::string hex(std::uint64_t h) {
+  char buf[20];
+  std::snprintf(buf, sizeof buf, "%016llx", (unsigned long long)h);
+  return buf;
+}
+
+std::string scene_hash(const std::string& path, const std::vector<std::string>& sets) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::uint64_t h = fnv1a(ss.str());
+  for (const std::string& s : sets) h = fnv1a("\n--set " + s, h);
+  return hex(h);
+}
+
+const char* kind_name(StageKind k) {
+  return k == StageKind::free ? "free" : k == StageKind::isotropic ? "isotropic" : "triaxial";
+}
+
+void print_plan(const SceneSpec& spec, const Simulation& sim, const BuildReport& rep) {
+  const Scene& s = sim.scene;
+  std::printf("scene        %s\n", spec.path.c_str());
+  std::printf("balls        %zu\n", s.size());
+  std::printf("bonds        %zu\n", s.bonds.size());
+  std::printf("walls        %zu\n", s.walls.size());
+  std::printf("pairs        %zu candidate pairs within the Verlet skin (%.3g m), %zu ball-wall\n",
+              s.pairs.size(), sim.verlet.skin, s.wall_pairs.size());
+  if (rep.generated) {
+    std::printf("specimen     %d agglomerates, generated in %.2f s\n", spec.specimen->agglomerates, rep.build_seconds);
+    std::printf("exo-spheres  scale factor %.4f, void ratio %.4f (target %.4f)\n", rep.exo_scale_factor,
+                rep.exo_void_ratio, spec.specimen->void_ratio);
+    std::printf("             overlap mean %.2f%%, largest %.2f%% of the smaller radius\n",
+                100.0 * rep.exo_mean_overlap, 100.0 * rep.exo_max_overlap);
+    std::printf("             largest ball overlap between agglomerates %.2f%% of r\n",
+                100.0 * rep.max_ball_overlap_rel);
+  }
+  const double dtc = critical_time_step(s);
+  std::printf("dt_crit      %.6g s\n", dtc);
+  std::printf("dt           %.6g s (%s)\n", s.dt, spec.run.dt ? "fixed by run.dt" : "run.dt_safety * dt_crit");
+  for (const StageSpec& st : spec.stages) {
+    std::printf("stage        %-12s %-9s", st.name.c_str(), kind_name(st.kind));
+    if (st.kind == StageKind::free)
+      std::printf(" %lld steps", st.steps ? (long long)*st.steps : (long long)std::llround(*st.duration / s.dt));
+    else
+      std::printf(" confining %.4g Pa", st.confining_stress);
+    if (st.friction) std::printf(", friction %.3g", *st.friction);
+    if (st.kind == StageKind::triaxial) std::printf(", to axial strain %.3g at %.3g m/s per platen", st.axial_strain, st.platen_velocity);
+    std::printf("\n");
+  }
+}
+
+void print_progress(const Progress& p) {
+  static const bool tty = isatty(2);
+  static auto last_line = std::chrono::steady_clock::now() - std::chrono::hours(1);
+  const auto now = std::chrono::steady_clock::now();
+  if (!tty && now - last_line < std::chrono::seconds(30)) return;  // logs: a line every 30 s
+  last_line = now;
+  char eta[64] = "";
+  if (p.fraction > 0.0) {
+    const double left = double(p.stage_step) / p.steps_per_second * (1.0 - p.fraction) / p.fraction;
+    std::snprintf(eta, sizeof eta, ", %3.0f%%, %.0f s left", 100.0 * p.fraction, left);
+  }
+  std::fprintf(stderr, "%s[%s] step %lld, %.0f steps/s%s, %s%s", tty ? "\r\033[K" : "", p.stage.c_str(),
+               (long long)p.stage_step, p.steps_per_second, eta, p.detail.c_str(), tty ? "" : "\n");
+}
+
+std::string summary_json(const SceneSpec& spec, const std::string& hash, const Simulation& sim,
+                         const std::vector<StageResult>& stages, double seconds,
+                         const std::string& status) {
+  const Scene& s = sim.scene;
+  std::ostringstream j;
+  j.precision(17);
+  j << "{\n  \"scene\": \"" << spec.path << "\",\n  \"scene_hash\": \"" << hash << "\",\n";
+  j << "  \"status\": \"" << status << "\",\n  \"seed\": " << spec.run.seed << ",\n";
+  j << "  \"dt\": " << s.dt << ",\n  \"steps\": " << s.step << ",\n  \"time\": " << s.time << ",\n";
+  j << "  \"balls\": " << s.size() << ",\n  \"bonds\": " << s.bonds.size()
+    << ",\n  \"bonds_intact\": " << count_intact(s) << ",\n  \"breaks\": " << sim.breaks.size()
+    << ",\n  \"walls\": " << s.walls.size() << ",\n  \"neighbor_rebuilds\": " << sim.verlet.rebuilds << ",\n";
+  j << "  \"wall_seconds\": " << seconds << ",\n  \"stages\": [";
+  for (std::size_t k = 0; k < stages.size(); ++k) {
+    const StageResult& r = stages[k];
+    j << (k ? "," : "") << "\n    {\"name\": \"" << r.name << "\", \"steps\": " << r.steps << ", \"dt\": " << r.dt
+      << ", \"seconds\": " << r.seconds << ", \"bonds_intact_at_start\": " << r.bonds_intact_at_start
+      << ", \"bonds_broken\": " << r.bonds_broken << ", \"final\": {\"axial_strain\": " << r.last.axial_strain
+      << ", \"volumetric_strain\": " << r.last.volumetric_strain << ", \"q\": " << r.last.q << ", \"p\": " << r.last.p
+      << ", \"bond_broken_ratio\": " << r.last.bond_broken_ratio << ", \"breakage_index\": " << r.last.breakage_index
+      << ", \"breakage_index_hardin\": " << r.last.breakage_index_hardin
+      << ", \"energy_residual\": " << r.last.E.residual() << ", \"E_boundary\": " << r.last.E.boundary << "}}";
+  }
+  j << "\n  ],\n  \"state_hash\": \"" << hex(state_hash(s)) << "\"\n}\n";
+  return j.str();
+}
+
+int cmd_check(const std::string& path, const std::vector<std::string>& sets) {
+  const SceneSpec spec = read_scene(path, sets);
+  BuildReport rep;
+  const Simulation sim = build_simulation(spec, &rep);
+  print_plan(spec, sim, rep);
+  std::printf("ok\n");
+  return 0;
+}
+
+int cmd_run(const std::string& path, std::string out_dir, const std::vector<std::string>& sets) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const SceneSpec spec = read_scene(path, sets);
+  if (out_dir.empty()) out_dir = "out/" + std::filesystem::path(path).stem().string();
+  BuildReport rep;
+  Simulation sim = build_simulation(spec, &rep);
+  print_plan(spec, sim, rep);
+  RunOutput out(out_dir);
+  const std::string hash = scene_hash(path, sets);
+
+  RunHooks hooks;
+  hooks.row = [&](const Simulation& s, const Row& r) {
+    out.history_row(r);
+    out.new_breaks(const_cast<Simulation&>(s));
+  };
+  hooks.psd = [&](const Simulation&, double strain, const Fragments& f) { out.psd_snapshot(strain, f); };
+#ifdef CRUMBLE_HAVE_VTK
+  std::filesystem::create_directories(out_dir + "/frames");
+  PvdWriter pvd(out_dir + "/frames.pvd");
+  int frame_no = 0;
+  hooks.frame = [&](const Simulation& sm, const Fragments& f) {
+    const Scene& s = sm.scene;
+    std::vector<double> D(s.size());
+    std::vector<double> dl(s.size(), 0.0);
+    for (const Fragment& fr : f.list) dl[std::size_t(fr.label)] = fr.D;
+    for (std::size_t a = 0; a < s.size(); ++a) D[a] = dl[std::size_t(f.label[a])];
+    std::vector<Index> bi, bj;
+    std::vector<std::uint8_t> bs;
+    std::vector<double> sr, tr;
+    for (const Bond& b : s.bonds) {
+      const BondParams& q = s.bond_params[std::size_t(b.material)];
+      bi.push_back(b.i); bj.push_back(b.j); bs.push_back(b.state.intact);
+      sr.push_back(b.state.intact ? bond_sigma_max(b.state) / q.sigma_c : 0.0);
+      tr.push_back(b.state.intact ? bond_tau_max(b.state) / q.tau_c : 0.0);
+    }
+    FrameData fd{s.step, s.time, &s.x, &s.v, &s.w, &s.r, &f.label, &s.agglomerate, &D, &bi, &bj, &bs, &sr, &tr, {}};
+    if (has_box(s)) {
+      const Vec3 L = box_lengths(s);
+      const Vec3 o(s.walls[0].point.x(), s.walls[2].point.y(), s.walls[4].point.z());
+      for (int k = 0; k < 6; ++k) {
+        const int a = k / 2, b = (a + 1) % 3, c = (a + 2) % 3;
+        Vec3 p0 = o;
+        if (k % 2) p0[a] += L[a];
+        Vec3 eb = Vec3::Zero(), ec = Vec3::Zero();
+        eb[b] = L[b]; ec[c] = L[c];
+        fd.walls.push_back({p0, p0 + eb, p0 + eb + ec, p0 + ec});
+      }
+    }
+    char name[32];
+    std::snprintf(name, sizeof name, "frames/%06d.vtp", frame_no++);
+    write_frame_vtp(out_dir + "/" + name, fd);
+    pvd.add(s.time, name);
+  };
+#endif
+  hooks.progress = print_progress;
+
+  std::vector<StageResult> stages;
+  std::string status = "completed";
+  int code = 0;
+  try {
+    stages = run_stages(sim, spec, hooks);
+  } catch (const StageFailure& e) {
+    std::fprintf(stderr, "\nerror: %s\n", e.what());
+    status = std::string("failed: ") + e.what();
+    code = 3;
+  } catch (const std::runtime_error& e) {
+    std::fprintf(stderr, "\nerror: %s\n", e.what());
+    status = std::string("failed: ") + e.what();
+    code = 4;
+  }
+  out.new_breaks(sim);
+  const Fragments f = scene_fragments(sim.scene);
+  out.final_state(sim.scene, f);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.summary(summary_json(spec, hash, sim, stages, seconds, status));
+  if (isatty(2)) std::fprintf(stderr, "\n");
+  std::printf("%s after %lld steps in %.1f s; results in %s/ (history.csv, summary.json, final.csv, breaks.csv, psd.csv)\n",
+              code ? "stopped" : "done", (long long)sim.scene.step, seconds, out_dir.c_str());
+  return code;
+}
+
+int cmd_analyze(const std::string& path, double density) {
+#ifdef CRUMBLE_HAVE_VTK
+  const FrameRead fr = read_frame_vtp(path);
+  std::vector<double> mass(fr.x.size());
+  for (std::size_t a = 0; a < fr.x.size(); ++a) mass[a] = density * 4.0 / 3.0 * 3.14159265358979323846 * fr.r[a] * fr.r[a] * fr.r[a];
+  const Fragments f = find_fragments(fr.x, fr.r, mass, fr.bond_i, fr.bond_j, fr.intact);
+  std::printf("frame %s: step %lld, time %.9g s, %zu balls, %zu bonds, %zu fragments\n", path.c_str(),
+              (long long)fr.step, fr.time, fr.x.size(), fr.bond_i.size(), f.list.size());
+  std::printf("label,balls,mass,D\n");
+  for (const Fragment& g : f.list) std::printf("%d,%d,%.17g,%.17g\n", g.label, g.balls, g.mass, g.D);
+  const Psd psd = mass_psd(f.list);
+  std::printf("D,passing\n");
+  for (std::size_t k = 0; k < psd.D.size(); ++k) std::printf("%.17g,%.17g\n", psd.D[k], psd.passing[k]);
+  return 0;
+#else
+  (void)path; (void)density;
+  std::fprintf(stderr, "error: this crumble was built without VTK (CRUMBLE_VTK=OFF)\n");
+  return 2;
+#endif
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"crumble: a reference DEM engine for crushable granular materials"};
+  app.require_subcommand(1);
+  std::string scene, out, frame;
+  std::vector<std::string> sets;
+  double density = 2600.0;
+  CLI::App* run = app.add_subcommand("run", "run a scene");
+  run->add_option("scene", scene, "scene file (TOML)")->required();
+  run->add_option("--out", out, "output folder (default out/<scene name>)");
+  run->add_option("--set", sets, "override a scene key: KEY=VALUE (TOML value)");
+  CLI::App* check = app.add_subcommand("check", "validate a scene and print what it resolves to");
+  check->add_option("scene", scene, "scene file (TOML)")->required();
+  check->add_option("--set", sets, "override a scene key: KEY=VALUE (TOML value)");
+  CLI::App* analyze = app.add_subcommand("analyze", "fragments, PSD and sizes of a VTK frame");
+  analyze->add_option("frame", frame, "frame file (.vtp)")->required();
+  analyze->add_option("--density", density, "ball density for masses, kg/m^3 (default 2600)");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*run) return cmd_run(scene, out, sets);
+    if (*check) return cmd_check(scene, sets);
+    return cmd_analyze(frame, density);
+  } catch (const SceneError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  }
+}

@@ -1,0 +1,48 @@
+// The energy ledger of SPEC 7 (paper Eq. 4, made exact). Works and dissipations are sums since
+// the stage started; stored terms are values now, their changes taken against the values at the
+// stage start. Each term is booked by the engine on the line where it happens.
+//
+// Time centring (leapfrog): the kinetic energy at step n is E_k(n) = 1/2 m v(n-1/2).v(n+1/2),
+// and every work over the interval [n-1, n] is booked trapezoidally, 1/2 (F(n-1) + F(n)).dx.
+// Then E_k(n) - E_k(n-1) equals the trapezoidal work of all forces on the balls exactly, and for
+// linear springs the trapezoidal work equals minus the change of stored energy exactly: the
+// residual measures only what the discretisation of contact onset, slip, rotation and breakage
+// leaves (second order in dt; see validation/).
+#pragma once
+
+namespace crumble {
+
+struct EnergyLedger {
+  // Cumulative since the stage started, J.
+  double boundary = 0.0;          // work of walls and of prescribed (fixed) balls on the rest
+  double body = 0.0;              // work of gravity and of applied loads
+  double friction = 0.0;          // slip dissipation
+  double damping = 0.0;           // local damping dissipation
+  double bond_released = 0.0;     // stored energy of bonds at the step they broke
+  double contact_released = 0.0;  // shear-spring energy of contacts that separated while loaded
+  // Stored now, J.
+  double strain = 0.0;   // contacts, ball-ball and ball-wall
+  double bond = 0.0;     // intact parallel bonds
+  double kinetic = 0.0;  // translation + rotation
+  // Stored at the stage start, J.
+  double strain0 = 0.0, bond0 = 0.0, kinetic0 = 0.0;
+
+  // SPEC 7 balance: input minus (changes of stored terms plus dissipations).
+  double residual() const {
+    return boundary + body -
+           ((strain - strain0) + (bond - bond0) + (kinetic - kinetic0) + friction + damping +
+            bond_released + contact_released);
+  }
+  // The paper's E_d: everything the paper's PFC run did not separate, found by subtraction.
+  double paper_damping() const { return damping + bond_released + contact_released + residual(); }
+
+  // Start of a stage: cumulative terms restart at zero, stored terms become the new reference.
+  void restart() {
+    boundary = body = friction = damping = bond_released = contact_released = 0.0;
+    strain0 = strain;
+    bond0 = bond;
+    kinetic0 = kinetic;
+  }
+};
+
+}  // namespace crumble

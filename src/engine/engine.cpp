@@ -1,0 +1,300 @@
+#include "engine/engine.hpp"
+
+#include "physics/damping_local.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+namespace crumble {
+
+LinearContactParams pair_params(const Scene& s, Index i, Index j) {
+  double mu = std::min(s.mu[i], s.mu[j]);
+  if (s.stage_friction >= 0.0) {
+    const bool same = s.agglomerate[i] >= 0 && s.agglomerate[i] == s.agglomerate[j];
+    mu = (same && s.stage_intra_friction >= 0.0) ? s.stage_intra_friction : s.stage_friction;
+  }
+  return {in_series(s.kn[i], s.kn[j]), in_series(s.ks[i], s.ks[j]), mu};
+}
+
+void refresh_pair_friction(Scene& s) {
+  for (Pair& p : s.pairs) p.mu = pair_params(s, p.i, p.j).mu;
+}
+
+namespace {
+
+Pair new_pair(const Scene& s, Index i, Index j) {
+  const LinearContactParams c = pair_params(s, i, j);
+  const bool same = s.agglomerate[i] >= 0 && s.agglomerate[i] == s.agglomerate[j];
+  return Pair{i, j, c.Kn, c.Ks, c.mu, same, ContactState{}};
+}
+
+WallPair new_wall_pair(const Scene& s, Index ball, int wall) {
+  const Wall& W = s.walls[std::size_t(wall)];
+  return WallPair{ball, wall, in_series(s.kn[ball], W.kn), in_series(s.ks[ball], W.ks),
+                  std::min(s.mu[ball], W.mu), ContactState{}};
+}
+
+// Distance from a ball's surface to a wall plane (negative: overlap), m.
+double wall_gap(const Wall& W, const Vec3& x, double r) { return (x - W.point).dot(W.normal) - r; }
+
+}  // namespace
+
+void update_neighbors(Simulation& sim, bool force) {
+  Scene& s = sim.scene;
+  VerletState& V = sim.verlet;
+  const std::size_t N = s.size();
+  if (!force && V.x_ref.size() == N && V.wall_ref.size() == s.walls.size()) {
+    double ball2 = 0.0, wall2 = 0.0;
+    for (std::size_t a = 0; a < N; ++a) ball2 = std::max(ball2, (s.x[a] - V.x_ref[a]).squaredNorm());
+    for (std::size_t k = 0; k < s.walls.size(); ++k)
+      wall2 = std::max(wall2, (s.walls[k].point - V.wall_ref[k]).squaredNorm());
+    // Two balls closing by at most 2 d_ball, a ball and a wall by d_ball + d_wall: while these
+    // stay below the skin no pair outside the list can touch.
+    const double db = std::sqrt(ball2), dw = std::sqrt(wall2);
+    if (2.0 * db < V.skin && db + dw < V.skin) return;
+  }
+  ++V.rebuilds;
+  V.grid.find_pairs(s.x, s.r, V.skin, V.scratch);
+  // Merge: both lists are sorted by (i, j); surviving pairs keep their springs.
+  std::vector<Pair> merged;
+  merged.reserve(V.scratch.size());
+  std::size_t o = 0;
+  for (const auto& [i, j] : V.scratch) {
+    while (o < s.pairs.size() && std::make_pair(s.pairs[o].i, s.pairs[o].j) < std::make_pair(i, j)) ++o;
+    if (o < s.pairs.size() && s.pairs[o].i == i && s.pairs[o].j == j) merged.push_back(s.pairs[o]);
+    else merged.push_back(new_pair(s, i, j));
+  }
+  s.pairs.swap(merged);
+
+  std::vector<WallPair> wall_merged;
+  std::size_t ow = 0;
+  for (int k = 0; k < int(s.walls.size()); ++k)
+    for (std::size_t a = 0; a < N; ++a) {
+      if (wall_gap(s.walls[std::size_t(k)], s.x[a], s.r[a]) >= V.skin) continue;
+      const auto key = std::make_pair(k, Index(a));
+      while (ow < s.wall_pairs.size() &&
+             std::make_pair(s.wall_pairs[ow].wall, s.wall_pairs[ow].ball) < key) ++ow;
+      if (ow < s.wall_pairs.size() && s.wall_pairs[ow].wall == k && s.wall_pairs[ow].ball == Index(a))
+        wall_merged.push_back(s.wall_pairs[ow]);
+      else
+        wall_merged.push_back(new_wall_pair(s, Index(a), k));
+    }
+  s.wall_pairs.swap(wall_merged);
+  V.x_ref = s.x;
+  V.wall_ref.resize(s.walls.size());
+  for (std::size_t k = 0; k < s.walls.size(); ++k) V.wall_ref[k] = s.walls[k].point;
+}
+
+double critical_time_step(const Scene& s) {
+  const std::size_t N = s.size();
+  // SPEC 1: K_tran sums the normal (or, if larger, shear) stiffnesses of a ball's contacts and
+  // bonds; K_rot the bond rotational stiffnesses plus Ks R^2 of contacts and ks_bar A R^2 of
+  // bonds (a bond's shear force also resists rotation through the arm R). Candidate pairs are
+  // counted as contacts, so contacts that form during the stage are already covered.
+  std::vector<double> kt(N, 0.0), kr(N, 0.0);
+  for (const Pair& p : s.pairs) {
+    const double k = std::max(p.Kn, p.Ks);
+    kt[p.i] += k; kt[p.j] += k;
+    kr[p.i] += p.Ks * sq(s.r[p.i]); kr[p.j] += p.Ks * sq(s.r[p.j]);
+  }
+  for (const WallPair& p : s.wall_pairs) {
+    kt[p.ball] += std::max(p.Kn, p.Ks);
+    kr[p.ball] += p.Ks * sq(s.r[p.ball]);
+  }
+  for (const Bond& b : s.bonds) {
+    if (!b.state.intact) continue;
+    const BondParams& q = s.bond_params[std::size_t(b.material)];
+    const double k = std::max(q.kn_bar, q.ks_bar) * b.state.A;
+    const double rot = q.ks_bar * b.state.J + q.kn_bar * b.state.I;
+    kt[b.i] += k; kt[b.j] += k;
+    kr[b.i] += rot + q.ks_bar * b.state.A * sq(s.r[b.i]);
+    kr[b.j] += rot + q.ks_bar * b.state.A * sq(s.r[b.j]);
+  }
+  double dt = INFINITY;
+  for (std::size_t a = 0; a < N; ++a) {
+    if (s.fixed[a] == (kFixTranslation | kFixRotation)) continue;
+    // A ball with no neighbour yet: its own stiffness, as if it met a rigid body.
+    const double ktran = kt[a] > 0.0 ? kt[a] : std::max(s.kn[a], s.ks[a]);
+    const double krot = kr[a] > 0.0 ? kr[a] : s.ks[a] * sq(s.r[a]);
+    dt = std::min(dt, std::sqrt(1.0 / (s.inv_m[a] * ktran)));
+    dt = std::min(dt, std::sqrt(1.0 / (s.inv_I[a] * krot)));
+  }
+  return dt;
+}
+
+namespace {
+
+PairKinematics kinematics(const Scene& s, Index i, Index j) {
+  return {s.x[i], s.x[j], s.v[i], s.v[j], s.w[i], s.w[j], s.r[i], s.r[j]};
+}
+
+}  // namespace
+
+void compute_forces(Simulation& sim) {
+  Scene& s = sim.scene;
+  EnergyLedger& E = sim.ledger;
+  const std::size_t N = s.size();
+  for (std::size_t a = 0; a < N; ++a) { s.f[a].setZero(); s.t[a].setZero(); }
+  double strain = 0.0, bond_energy_sum = 0.0;
+
+  for (Pair& p : s.pairs) {
+    const double R = s.r[p.i] + s.r[p.j];
+    if ((s.x[p.j] - s.x[p.i]).squaredNorm() < R * R) {
+      const LinearContactParams c{p.Kn, p.Ks, p.mu};
+      const PairForces F = contact_linear_step(c, p.state, kinematics(s, p.i, p.j), s.dt);
+      s.f[p.i] += F.Fi; s.f[p.j] += F.Fj;
+      s.t[p.i] += F.Ti; s.t[p.j] += F.Tj;
+      E.friction += F.slip;
+      strain += contact_energy(c, p.state);
+    } else if (p.state.active) {
+      E.contact_released += 0.5 * p.state.Fs.squaredNorm() / p.Ks;
+      p.state = ContactState{};
+    }
+  }
+
+  for (std::size_t b = 0; b < s.bonds.size(); ++b) {
+    Bond& B = s.bonds[b];
+    if (!B.state.intact) continue;
+    const BondParams& q = s.bond_params[std::size_t(B.material)];
+    const BondResult F = bond_parallel_step(q, B.state, kinematics(s, B.i, B.j), s.dt);
+    if (F.broke != BreakMode::none) {
+      E.bond_released += F.released;
+      sim.breaks.push_back({s.step, s.time, Index(b), B.i, B.j, F.broke,
+                            0.5 * (s.x[B.i] + s.x[B.j]), F.released});
+      continue;
+    }
+    s.f[B.i] += F.Fi; s.f[B.j] += F.Fj;
+    s.t[B.i] += F.Ti; s.t[B.j] += F.Tj;
+    bond_energy_sum += bond_energy(q, B.state);
+  }
+
+  for (Wall& W : s.walls) { W.force.setZero(); W.contacts = 0; }
+  for (WallPair& p : s.wall_pairs) {
+    Wall& W = s.walls[std::size_t(p.wall)];
+    const Index a = p.ball;
+    const double Un = -wall_gap(W, s.x[a], s.r[a]);
+    if (Un > 0.0) {
+      const LinearContactParams c{p.Kn, p.Ks, p.mu};
+      const WallForce F = contact_wall_step(c, p.state, W.normal, Un, s.v[a], s.w[a],
+                                            s.r[a], W.velocity, s.dt);
+      s.f[a] += F.F;
+      s.t[a] += F.T;
+      W.force += F.F;
+      ++W.contacts;
+      E.friction += F.slip;
+      strain += contact_energy(c, p.state);
+    } else if (p.state.active) {
+      E.contact_released += 0.5 * p.state.Fs.squaredNorm() / p.Ks;
+      p.state = ContactState{};
+    }
+  }
+  E.strain = strain;
+  E.bond = bond_energy_sum;
+}
+
+void advance(Simulation& sim) {
+  Scene& s = sim.scene;
+  EnergyLedger& E = sim.ledger;
+  const double dt = s.dt;
+  const std::size_t N = s.size();
+  double kinetic = 0.0;
+  for (std::size_t a = 0; a < N; ++a) {
+    const Vec3 F_body = s.f_applied[a] + s.gravity / s.inv_m[a] / s.density_scaling;
+    const Vec3 dx = dt * s.v[a];  // displacement over [n-1, n]
+    if (s.fixed[a] & kFixTranslation) {
+      // The agent holding the ball does the work the pair forces do not get back (SPEC 7).
+      E.boundary -= 0.5 * (s.f_book[a] + s.f[a]).dot(dx);
+      s.f_book[a] = s.f[a];
+      kinetic += 0.5 * s.v[a].squaredNorm() / s.inv_m[a];
+    } else {
+      const Vec3 F = s.f[a] + F_body;
+      const Vec3 Fd = local_damping(s.damping, F, s.v[a]);
+      E.damping -= 0.5 * (s.f_book[a] + Fd).dot(dx);
+      E.body += F_body.dot(dx);
+      s.f_book[a] = Fd;
+      const Vec3 v_new = s.v[a] + dt * s.inv_m[a] * (F + Fd);
+      kinetic += 0.5 * s.v[a].dot(v_new) / s.inv_m[a];
+      s.v[a] = v_new;
+    }
+    const Vec3 dtheta = dt * s.w[a];
+    if (s.fixed[a] & kFixRotation) {
+      E.boundary -= 0.5 * (s.m_book[a] + s.t[a]).dot(dtheta);
+      s.m_book[a] = s.t[a];
+      kinetic += 0.5 * s.w[a].squaredNorm() / s.inv_I[a];
+    } else {
+      const Vec3 M = s.t[a] + s.m_applied[a];
+      const Vec3 Md = local_damping(s.damping, M, s.w[a]);
+      E.damping -= 0.5 * (s.m_book[a] + Md).dot(dtheta);
+      E.body += s.m_applied[a].dot(dtheta);
+      s.m_book[a] = Md;
+      const Vec3 w_new = s.w[a] + dt * s.inv_I[a] * (M + Md);
+      kinetic += 0.5 * s.w[a].dot(w_new) / s.inv_I[a];
+      s.w[a] = w_new;
+    }
+    s.x[a] += dt * s.v[a];
+  }
+  for (Wall& W : s.walls) {
+    E.boundary += 0.5 * (W.force_prev + W.force).dot(dt * W.velocity_prev);
+    W.point += dt * W.velocity;
+    W.force_prev = W.force;
+    W.velocity_prev = W.velocity;
+  }
+  E.kinetic = kinetic;
+  if (!std::isfinite(kinetic))
+    throw std::runtime_error("unstable: the kinetic energy became non-finite at step " +
+                             std::to_string(s.step) +
+                             "; lower run.dt_safety (or run.dt) and check stiffnesses and masses");
+  if (sim.restart_ledger) {
+    E.restart();
+    sim.restart_ledger = false;
+  }
+  ++s.step;
+  s.time += dt;
+}
+
+void step(Simulation& sim) {
+  update_neighbors(sim);
+  compute_forces(sim);
+  advance(sim);
+}
+
+double unbalanced_force_ratio(const Scene& s) {
+  double unbalanced = 0.0, contact = 0.0;
+  std::size_t free_balls = 0, contacts = 0;
+  for (std::size_t a = 0; a < s.size(); ++a) {
+    if (s.fixed[a] & kFixTranslation) continue;
+    unbalanced += (s.f[a] + s.f_applied[a] + s.gravity / s.inv_m[a] / s.density_scaling).norm();
+    ++free_balls;
+  }
+  for (const Pair& p : s.pairs)
+    if (p.state.active) { contact += std::hypot(p.state.Fn, p.state.Fs.norm()); ++contacts; }
+  for (const WallPair& p : s.wall_pairs)
+    if (p.state.active) { contact += std::hypot(p.state.Fn, p.state.Fs.norm()); ++contacts; }
+  if (free_balls == 0 || contacts == 0 || contact == 0.0) return contacts == 0 ? 0.0 : INFINITY;
+  return (unbalanced / double(free_balls)) / (contact / double(contacts));
+}
+
+std::uint64_t state_hash(const Scene& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&](const void* p, std::size_t n) {
+    const unsigned char* c = static_cast<const unsigned char*>(p);
+    for (std::size_t k = 0; k < n; ++k) { h ^= c[k]; h *= 1099511628211ull; }
+  };
+  for (std::size_t a = 0; a < s.size(); ++a) {
+    mix(s.x[a].data(), 3 * sizeof(double));
+    mix(s.v[a].data(), 3 * sizeof(double));
+    mix(s.w[a].data(), 3 * sizeof(double));
+  }
+  for (const Bond& b : s.bonds) {
+    mix(&b.state.Fbn, sizeof(double));
+    mix(b.state.Fbs.data(), 3 * sizeof(double));
+    const std::uint8_t intact = b.state.intact;
+    mix(&intact, 1);
+  }
+  for (const Wall& W : s.walls) mix(W.point.data(), 3 * sizeof(double));
+  return h;
+}
+
+}  // namespace crumble

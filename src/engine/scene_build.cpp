@@ -1,0 +1,137 @@
+#include "engine/scene_build.hpp"
+
+#include <chrono>
+#include <numeric>
+
+#include "specimen/specimen.hpp"
+
+namespace crumble {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+// The six box walls in the order has_box expects; z+ is the top platen.
+constexpr const char* kBoxWallNames[6] = {"x-", "x+", "y-", "y+", "z-", "z+"};
+
+Vec3 vec(const Array3& a) { return {a[0], a[1], a[2]}; }
+
+void add_ball(Scene& s, const MaterialSpec& m, const Vec3& x, double r, Index agglomerate,
+              double density_scaling) {
+  const double mass = m.density * 4.0 / 3.0 * kPi * r * r * r;
+  const double inertia = 0.4 * mass * r * r;
+  s.x.push_back(x);
+  s.v.push_back(Vec3::Zero());
+  s.w.push_back(Vec3::Zero());
+  s.f.push_back(Vec3::Zero());
+  s.t.push_back(Vec3::Zero());
+  s.f_applied.push_back(Vec3::Zero());
+  s.m_applied.push_back(Vec3::Zero());
+  s.f_book.push_back(Vec3::Zero());
+  s.m_book.push_back(Vec3::Zero());
+  s.r.push_back(r);
+  s.mass.push_back(mass);
+  s.inv_m.push_back(1.0 / (mass * density_scaling));
+  s.inv_I.push_back(1.0 / (inertia * density_scaling));
+  s.kn.push_back(m.kn);
+  s.ks.push_back(m.ks);
+  s.mu.push_back(m.friction);
+  s.fixed.push_back(0);
+  s.agglomerate.push_back(agglomerate);
+}
+
+void add_bond(Scene& s, const SceneSpec& spec, Index i, Index j, int material) {
+  const double lambda = spec.bond_materials[std::size_t(material)].radius_factor;
+  s.bonds.push_back({i, j, material, make_bond(s.x[i], s.x[j], s.r[i], s.r[j], lambda)});
+}
+
+}  // namespace
+
+Simulation build_simulation(const SceneSpec& spec, BuildReport* report) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Simulation sim;
+  Scene& s = sim.scene;
+  s.gravity = vec(spec.run.gravity);
+  s.damping = spec.run.local_damping;
+  s.density_scaling = spec.run.density_scaling;
+  for (const BondMaterialSpec& b : spec.bond_materials)
+    s.bond_params.push_back({b.kn, b.ks, b.normal_strength, b.shear_strength, b.breakable});
+
+  BuildReport rep;
+  if (spec.specimen) {
+    const SpecimenSpec& sp = *spec.specimen;
+    const Specimen gen = build_specimen(sp, spec.run.seed);
+    const MaterialSpec& m = spec.materials[std::size_t(sp.ball_material)];
+    for (std::size_t a = 0; a < gen.x.size(); ++a)
+      add_ball(s, m, gen.x[a], gen.r[a], gen.agglomerate[a], s.density_scaling);
+    for (const auto& [i, j] : gen.bonds) add_bond(s, spec, i, j, sp.bond_material);
+    rep.generated = true;
+    rep.exo_scale_factor = gen.exo.scale_factor;
+    rep.exo_void_ratio = gen.exo.void_ratio;
+    rep.exo_mean_overlap = gen.exo.mean_overlap;
+    rep.exo_max_overlap = gen.exo.max_overlap;
+    rep.max_ball_overlap_rel = gen.max_ball_overlap_rel;
+    // The six box walls, inward normals; z+ is the top platen.
+    const BoxWallsSpec& bw = *spec.box_walls;
+    const Vec3 L = vec(sp.box);
+    for (int k = 0; k < 6; ++k) {
+      const int axis = k / 2;
+      const bool upper = k % 2 == 1;
+      Wall W;
+      W.name = kBoxWallNames[k];
+      W.point = Vec3::Zero();
+      if (upper) W.point[axis] = L[axis];
+      W.normal = Vec3::Zero();
+      W.normal[axis] = upper ? -1.0 : 1.0;
+      W.velocity = Vec3::Zero();
+      W.kn = bw.kn; W.ks = bw.ks; W.mu = bw.friction;
+      s.walls.push_back(W);
+    }
+  } else {
+    for (const BallSpec& b : spec.balls) {
+      const MaterialSpec& m = spec.materials[std::size_t(b.material)];
+      add_ball(s, m, vec(b.position), b.radius, -1, s.density_scaling);
+      const std::size_t a = s.size() - 1;
+      s.v[a] = vec(b.velocity);
+      s.w[a] = vec(b.angular_velocity);
+      s.fixed[a] = std::uint8_t(b.fixed);
+      s.f_applied[a] = vec(b.force);
+      s.m_applied[a] = vec(b.moment);
+    }
+    for (const BondSpec& b : spec.bonds) add_bond(s, spec, b.i, b.j, b.material);
+    for (const WallSpec& w : spec.walls) {
+      Wall W;
+      W.name = w.name;
+      W.point = vec(w.point);
+      W.normal = vec(w.normal);
+      W.velocity = vec(w.velocity);
+      W.kn = w.kn; W.ks = w.ks; W.mu = w.friction;
+      s.walls.push_back(W);
+    }
+  }
+
+  // Verlet skin: a fraction of the mean ball radius.
+  const double mean_r = s.size() ? std::accumulate(s.r.begin(), s.r.end(), 0.0) / double(s.size()) : 0.0;
+  sim.verlet.skin = spec.run.neighbor_skin * mean_r;
+  update_neighbors(sim, true);
+  s.dt = spec.run.dt ? *spec.run.dt : spec.run.dt_safety * critical_time_step(s);
+  rep.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (report) *report = rep;
+  return sim;
+}
+
+bool has_box(const Scene& s) {
+  if (s.walls.size() != 6) return false;
+  for (int k = 0; k < 6; ++k)
+    if (s.walls[std::size_t(k)].name != kBoxWallNames[k]) return false;
+  return true;
+}
+
+Vec3 box_lengths(const Scene& s) {
+  Vec3 L = Vec3::Zero();
+  if (!has_box(s)) return L;
+  for (int axis = 0; axis < 3; ++axis)
+    L[axis] = s.walls[std::size_t(2 * axis + 1)].point[axis] - s.walls[std::size_t(2 * axis)].point[axis];
+  return L;
+}
+
+}  // namespace crumble

@@ -1,0 +1,108 @@
+#include "io/run_output.hpp"
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+
+#include "breakage/psd.hpp"
+
+namespace crumble {
+
+const char* const kHistoryHeader =
+    "step,time,stage,axial_strain,volumetric_strain,sigma_1,sigma_3,q,p,stress_ratio,"
+    "bonds_intact,bond_broken_ratio,breakage_index,breakage_index_hardin,fragments,E_boundary,"
+    "E_body,E_strain,E_bond,E_friction,E_kinetic,E_damping,E_bond_released,E_contact_released,"
+    "energy_residual,E_d_paper";
+
+namespace {
+
+std::FILE* open_file(const std::string& path, const char* mode) {
+  std::FILE* f = std::fopen(path.c_str(), mode);
+  if (!f) throw std::runtime_error("cannot open " + path + " for writing: " + std::strerror(errno));
+  return f;
+}
+
+}  // namespace
+
+RunOutput::RunOutput(const std::string& dir) : dir_(dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create output folder " + dir + ": " + ec.message());
+  history_ = open_file(dir + "/history.csv", "w");
+  breaks_ = open_file(dir + "/breaks.csv", "w");
+  psd_ = open_file(dir + "/psd.csv", "w");
+  std::fprintf(history_, "%s\n", kHistoryHeader);
+  std::fprintf(breaks_, "step,time,bond,i,j,mode,x,y,z,energy\n");
+  std::fprintf(psd_, "strain,D,passing\n");
+  check(history_, "history.csv");
+  check(breaks_, "breaks.csv");
+  check(psd_, "psd.csv");
+}
+
+RunOutput::~RunOutput() {
+  for (std::FILE* f : {history_, breaks_, psd_})
+    if (f) std::fclose(f);
+}
+
+void RunOutput::check(std::FILE* f, const char* what) const {
+  if (std::fflush(f) != 0 || std::ferror(f))
+    throw std::runtime_error("cannot write " + dir_ + "/" + what + ": " + std::strerror(errno) +
+                             " (disk full or folder not writable?)");
+}
+
+void RunOutput::history_row(const Row& r) {
+  const EnergyLedger& E = r.E;
+  std::fprintf(history_,
+               "%lld,%.17g,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%lld,%.17g,%.17g,%.17g,%lld,"
+               "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
+               (long long)r.step, r.time, r.stage.c_str(), r.axial_strain, r.volumetric_strain,
+               r.sigma_1, r.sigma_3, r.q, r.p, r.stress_ratio, (long long)r.bonds_intact,
+               r.bond_broken_ratio, r.breakage_index, r.breakage_index_hardin,
+               (long long)r.fragments, E.boundary, E.body, E.strain - E.strain0, E.bond - E.bond0,
+               E.friction, E.kinetic - E.kinetic0, E.damping, E.bond_released,
+               E.contact_released, E.residual(), E.paper_damping());
+  check(history_, "history.csv");
+}
+
+void RunOutput::new_breaks(Simulation& sim) {
+  for (; sim.breaks_written < std::int64_t(sim.breaks.size()); ++sim.breaks_written) {
+    const BreakRecord& b = sim.breaks[std::size_t(sim.breaks_written)];
+    std::fprintf(breaks_, "%lld,%.17g,%d,%d,%d,%s,%.17g,%.17g,%.17g,%.17g\n", (long long)b.step,
+                 b.time, b.bond, b.i, b.j, b.mode == BreakMode::tensile ? "tensile" : "shear",
+                 b.position.x(), b.position.y(), b.position.z(), b.energy);
+  }
+  check(breaks_, "breaks.csv");
+}
+
+void RunOutput::psd_snapshot(double strain, const Fragments& f) {
+  const Psd psd = mass_psd(f.list);
+  for (std::size_t k = 0; k < psd.D.size(); ++k)
+    std::fprintf(psd_, "%.17g,%.17g,%.17g\n", strain, psd.D[k], psd.passing[k]);
+  check(psd_, "psd.csv");
+}
+
+void RunOutput::final_state(const Scene& s, const Fragments& f) const {
+  const std::string path = dir_ + "/final.csv";
+  std::FILE* out = open_file(path, "w");
+  std::fprintf(out, "id,x,y,z,r,vx,vy,vz,wx,wy,wz,fragment\n");
+  for (std::size_t a = 0; a < s.size(); ++a)
+    std::fprintf(out, "%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d\n", a,
+                 s.x[a].x(), s.x[a].y(), s.x[a].z(), s.r[a], s.v[a].x(), s.v[a].y(), s.v[a].z(),
+                 s.w[a].x(), s.w[a].y(), s.w[a].z(), f.label[a]);
+  const bool ok = std::fflush(out) == 0 && !std::ferror(out);
+  std::fclose(out);
+  if (!ok) throw std::runtime_error("cannot write " + path);
+}
+
+void RunOutput::summary(const std::string& json) const {
+  // Written to a temporary file and renamed, so summary.json is either absent or complete.
+  const std::string path = dir_ + "/summary.json", tmp = path + ".tmp";
+  std::FILE* out = open_file(tmp, "w");
+  std::fputs(json.c_str(), out);
+  const bool ok = std::fflush(out) == 0 && !std::ferror(out);
+  std::fclose(out);
+  if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot write " + path);
+}
+
+}  // namespace crumble

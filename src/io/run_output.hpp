@@ -1,0 +1,38 @@
+// The files of a run (SPEC 8): history.csv, breaks.csv, psd.csv, final.csv, summary.json.
+// Every row is flushed as it is written, so a run killed part-way leaves complete rows behind.
+#pragma once
+#include <cstdio>
+#include <string>
+
+#include "protocol/stages.hpp"
+
+namespace crumble {
+
+class RunOutput {
+ public:
+  // Creates `dir` (and parents) and opens the CSV files with their headers. Throws
+  // std::runtime_error naming the path if it cannot.
+  explicit RunOutput(const std::string& dir);
+  ~RunOutput();
+  RunOutput(const RunOutput&) = delete;
+  RunOutput& operator=(const RunOutput&) = delete;
+
+  void history_row(const Row& row);
+  void new_breaks(Simulation& sim);  // appends the breaks not yet written
+  void psd_snapshot(double strain, const Fragments& f);
+  void final_state(const Scene& s, const Fragments& f) const;
+  void summary(const std::string& json) const;
+  const std::string& dir() const { return dir_; }
+
+ private:
+  std::string dir_;
+  std::FILE* history_ = nullptr;
+  std::FILE* breaks_ = nullptr;
+  std::FILE* psd_ = nullptr;
+  void check(std::FILE* f, const char* what) const;
+};
+
+// The columns of history.csv, in order (SPEC 8, then the paper's E_d by subtraction).
+extern const char* const kHistoryHeader;
+
+}  // namespace crumble

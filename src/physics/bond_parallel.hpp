@@ -1,0 +1,155 @@
+// Parallel bond of Potyondy & Cundall (2004) as in PFC 4 (SPEC section 3): a disc of cement of
+// radius Rb = lambda min(Ri, Rj) glued to both balls, carrying a normal force, a shear force, a
+// twisting moment and a bending moment that grow incrementally with the relative motion of the
+// two balls, and breaking for good when its peak tensile or shear stress reaches the strength.
+//
+// Conventions (SPEC 2, 3): i < j; n = (xj - xi)/|xj - xi| points from i to j; the bond acts at
+// the contact point xc = xi + (Ri + g/2) n, g = |xj - xi| - Ri - Rj, whether or not the balls
+// overlap. Stored quantities are those acting on j: F = -Fbn n + Fbs, Mj = Mbn n + Mbs; i gets
+// the opposite force and moment, so Newton's third law holds by construction. The kernel is
+// header-inline and allocation-free: the engine calls it for every bond at every step.
+//
+// Operation count of bond_parallel_step on an intact bond that does not break (counted from the
+// code below, rotate_onto_plane included twice): about 230 floating-point operations, of which
+// 2 sqrt and 5 divisions; see the report in tests/property/test_bond_parallel.cpp's header.
+#pragma once
+#include <cstdint>
+
+#include "core/contact_frame.hpp"
+#include "core/pair_kinematics.hpp"
+#include "core/vec.hpp"
+
+namespace crumble {
+
+struct BondParams {
+  double kn_bar = 0.0;   // N/m^3, normal stiffness per unit area
+  double ks_bar = 0.0;   // N/m^3, shear stiffness per unit area
+  double sigma_c = 0.0;  // Pa, tensile strength
+  double tau_c = 0.0;    // Pa, shear strength
+  bool breakable = true;  // false: the uncrushable comparison (paper Fig. 8b)
+};
+
+struct BondState {
+  double Rb = 0.0;  // m, bond radius lambda min(Ri, Rj), fixed at creation
+  double A = 0.0;   // m^2, area pi Rb^2
+  double I = 0.0;   // m^4, second moment of area pi Rb^4 / 4
+  double J = 0.0;   // m^4, polar moment of area pi Rb^4 / 2
+  double Fbn = 0.0;            // N, normal force, tension positive
+  Vec3 Fbs = Vec3::Zero();     // N, shear force on j, in the bond plane
+  double Mbn = 0.0;            // N m, twisting moment on j (about n)
+  Vec3 Mbs = Vec3::Zero();     // N m, bending moment on j, in the bond plane
+  Vec3 n = Vec3::UnitX();      // unit normal i->j at the last update (old plane for rotation)
+  bool intact = true;          // false once broken; a broken bond keeps its forces at failure
+                               // for the break log, but they no longer act
+};
+
+// Which criterion of SPEC 3 broke the bond (tensile is checked first).
+enum class BreakMode : std::uint8_t { none, tensile, shear };
+
+
+struct BondResult {
+  Vec3 Fi, Fj;      // N, bond force on i and on j (Fi = -Fj)
+  Vec3 Ti, Tj;      // N m, bond moment on each ball about its own centre
+  BreakMode broke;  // none, or the mode in which the bond broke at this step
+  double released;  // J, stored energy of the bond when it broke at this step (else 0)
+};
+
+inline constexpr double bond_pi = 3.14159265358979323846;
+
+// A stress-free bond between two balls at xi and xj (SPEC 3: "created stress-free").
+inline BondState make_bond(const Vec3& xi, const Vec3& xj, double Ri, double Rj,
+                           double lambda) {
+  BondState s;
+  s.Rb = lambda * (Ri < Rj ? Ri : Rj);
+  const double Rb2 = s.Rb * s.Rb;
+  s.A = bond_pi * Rb2;
+  s.I = bond_pi * Rb2 * Rb2 / 4.0;
+  s.J = bond_pi * Rb2 * Rb2 / 2.0;
+  const Vec3 d = xj - xi;
+  s.n = d / d.norm();
+  return s;
+}
+
+// Pa: largest normal stress on the bond's rim, tension positive (SPEC 3, Potyondy & Cundall
+// 2004 Eq. 14): Fbn / A + |Mbs| Rb / I.
+inline double bond_sigma_max(const BondState& s) {
+  return s.Fbn / s.A + s.Mbs.norm() * s.Rb / s.I;
+}
+
+// Pa: largest shear stress on the bond's rim (SPEC 3): |Fbs| / A + |Mbn| Rb / J.
+inline double bond_tau_max(const BondState& s) {
+  const double Mbn_abs = s.Mbn < 0.0 ? -s.Mbn : s.Mbn;
+  return s.Fbs.norm() / s.A + Mbn_abs * s.Rb / s.J;
+}
+
+// J: elastic energy stored in one bond (SPEC 7, E_bond term); 0 for a broken bond, which
+// stores nothing (its energy was booked as released at the step it broke).
+inline double bond_energy(const BondParams& p, const BondState& s) {
+  if (!s.intact) return 0.0;
+  return 0.5 * (s.Fbn * s.Fbn / (p.kn_bar * s.A) + s.Fbs.squaredNorm() / (p.ks_bar * s.A) +
+                s.Mbn * s.Mbn / (p.ks_bar * s.J) + s.Mbs.squaredNorm() / (p.kn_bar * s.I));
+}
+
+// One step of the bond (SPEC 3). Order: new frame, rotation of the stored shear force and
+// bending moment onto it, increments from the relative motion over the step, forces, failure.
+inline BondResult bond_parallel_step(const BondParams& p, BondState& s, const PairKinematics& k,
+                                     double dt) {
+  BondResult out{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), BreakMode::none, 0.0};
+  if (!s.intact) return out;
+
+  // Frame at step n (SPEC 2). |xj - xi| > 0: bonded balls are never concentric.
+  const Vec3 d = k.xj - k.xi;
+  const double L = d.norm();  // m
+  const Vec3 n = d / L;
+  const double g = L - k.Ri - k.Rj;           // m, gap (negative: overlap)
+  const Vec3 xc = k.xi + (k.Ri + 0.5 * g) * n;  // m, contact point
+  const Vec3 ri = xc - k.xi;                  // m, arm of i
+  const Vec3 rj = xc - k.xj;                  // m, arm of j
+
+  // Carry the stored tangential vectors onto the new plane: tilt from s.n to n, then twist by
+  // the mean spin of the two balls about n over the step (PFC 4; core/contact_frame.hpp).
+  const double twist = 0.5 * (k.wi + k.wj).dot(n) * dt;  // rad
+  s.Fbs = rotate_onto_plane(s.Fbs, s.n, n, twist);
+  s.Mbs = rotate_onto_plane(s.Mbs, s.n, n, twist);
+  s.n = n;
+
+  // Relative motion over the step (SPEC 3): contact-point velocity of j w.r.t. i, m/s.
+  const Vec3 V = (k.vj + k.wj.cross(rj)) - (k.vi + k.wi.cross(ri));
+  const double Vn = V.dot(n);
+  const double dUn = Vn * dt;            // m, opening positive
+  const Vec3 dUs = (V - Vn * n) * dt;    // m, sliding of j in the plane
+  const Vec3 dTheta = (k.wj - k.wi) * dt;  // rad, relative rotation of j
+  const double dTn = dTheta.dot(n);      // rad, twist
+  const Vec3 dTs = dTheta - dTn * n;     // rad, bending
+
+  // Increments (SPEC 3; Potyondy & Cundall 2004 Eq. 12-13): each resists its own motion.
+  s.Fbn += (p.kn_bar * s.A) * dUn;
+  s.Fbs -= (p.ks_bar * s.A) * dUs;
+  s.Mbn -= (p.ks_bar * s.J) * dTn;
+  s.Mbs -= (p.kn_bar * s.I) * dTs;
+
+  // Failure (SPEC 3), checked after the update; a bond that fails carries nothing this step.
+  if (p.breakable) {
+    if (bond_sigma_max(s) >= p.sigma_c) {
+      out.broke = BreakMode::tensile;
+    } else if (bond_tau_max(s) >= p.tau_c) {
+      out.broke = BreakMode::shear;
+    }
+    if (out.broke != BreakMode::none) {
+      out.released = bond_energy(p, s);  // booked as E_bond_released by the caller (SPEC 7)
+      s.intact = false;
+      return out;
+    }
+  }
+
+  // Force and moment on j, and their reactions on i (SPEC 3): tension pulls j back towards i.
+  const Vec3 F = -s.Fbn * n + s.Fbs;  // N, on j
+  const Vec3 Mj = s.Mbn * n + s.Mbs;  // N m, on j
+  out.Fj = F;
+  out.Fi = -F;
+  out.Tj = rj.cross(F) + Mj;
+  out.Ti = ri.cross(-F) - Mj;
+  return out;
+}
+
+}  // namespace crumble

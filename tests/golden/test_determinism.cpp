@@ -1,0 +1,72 @@
+// Determinism (design card): the same scene gives bit-identical states, and a rigidly moved
+// scene gives the correspondingly moved result.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cstdio>
+
+#include "engine/scene_build.hpp"
+#include "support/scene_builders.hpp"
+
+using namespace crumble;
+using namespace crumble::test;
+
+namespace {
+
+Simulation run(const SceneSpec& spec, std::int64_t steps) {
+  Simulation sim = build_simulation(spec);
+  for (std::int64_t n = 0; n < steps; ++n) step(sim);
+  return sim;
+}
+
+Array3 apply(const Eigen::Matrix3d& R, const Array3& a, const Vec3& t) {
+  const Vec3 v = R * Vec3(a[0], a[1], a[2]) + t;
+  return {v.x(), v.y(), v.z()};
+}
+
+}  // namespace
+
+TEST(Determinism, SameSceneSameHash) {
+  const SceneSpec spec = gas_in_box(4, 5e-4, 0.2, 0.5, 0.7, 5e-8, 3000);
+  const Simulation a = run(spec, 3000), b = run(spec, 3000);
+  EXPECT_EQ(state_hash(a.scene), state_hash(b.scene));
+  // And the run did something: contacts formed and balls moved.
+  EXPECT_GT(a.ledger.friction + a.ledger.damping, 0.0);
+  const SceneSpec other = gas_in_box(4, 5e-4, 0.2, 0.5, 0.7, 5e-8, 3000, 8);
+  EXPECT_NE(state_hash(a.scene), state_hash(run(other, 3000).scene));
+}
+
+// Local damping acts per Cartesian component, so it is not rotation invariant by design
+// (SPEC 1, as PFC): this test runs undamped, with friction, walls and collisions.
+TEST(Determinism, RigidMotionGivesMovedResult) {
+  const std::int64_t steps = 3000;
+  const SceneSpec spec = gas_in_box(4, 5e-4, 1.0, 0.5, 0.0, 5e-8, steps);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+  const Vec3 t(0.013, -0.021, 0.004);
+  SceneSpec moved = spec;
+  for (BallSpec& b : moved.balls) {
+    b.position = apply(R, b.position, t);
+    b.velocity = apply(R, b.velocity, Vec3::Zero());
+  }
+  for (WallSpec& w : moved.walls) {
+    w.point = apply(R, w.point, t);
+    w.normal = apply(R, w.normal, Vec3::Zero());
+    w.name += "'";  // no longer an axis-aligned box
+  }
+  const Simulation a = run(spec, steps), b = run(moved, steps);
+  double scale_x = 0.0, scale_v = 0.0, err_x = 0.0, err_v = 0.0;
+  for (std::size_t k = 0; k < a.scene.size(); ++k) {
+    scale_x = std::max(scale_x, a.scene.x[k].norm());
+    scale_v = std::max(scale_v, a.scene.v[k].norm());
+    err_x = std::max(err_x, (R * a.scene.x[k] + t - b.scene.x[k]).norm());
+    err_v = std::max(err_v, (R * a.scene.v[k] - b.scene.v[k]).norm());
+  }
+  std::printf("rigid motion: largest position error %.3g of %.3g m, velocity error %.3g of %.3g m/s\n",
+              err_x, scale_x, err_v, scale_v);
+  // Rounding differs between the two frames and grows through collisions (DEM is chaotic);
+  // over 3000 steps it stays below 1e-9 relative (at 4000 a stick-slip decision flips on
+  // rounding in one contact and the velocities part by 1e-8: that is where a short run ends).
+  EXPECT_LE(err_x, 1e-9 * scale_x);
+  EXPECT_LE(err_v, 1e-9 * scale_v);
+  EXPECT_GT(a.ledger.friction, 0.0);  // the case exercised the shear springs
+}

@@ -1,0 +1,174 @@
+// Property tests of the linear contact law (SPEC 2) and local damping (SPEC 1), calling the
+// kernels directly over generated valid states.
+#include <gtest/gtest.h>
+#include <rapidcheck/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include "physics/contact_linear.hpp"
+#include "physics/damping_local.hpp"
+
+using namespace crumble;
+
+namespace {
+
+// Doubles in [lo, hi] from a 32-bit integer, so shrinking stays in range.
+rc::Gen<double> in_range(double lo, double hi) {
+  return rc::gen::map(rc::gen::inRange<std::int64_t>(0, 1 << 30), [lo, hi](std::int64_t k) {
+    return lo + (hi - lo) * double(k) / double(1 << 30);
+  });
+}
+
+rc::Gen<Vec3> vec_in(double a) {
+  return rc::gen::apply([](double x, double y, double z) { return Vec3(x, y, z); },
+                        in_range(-a, a), in_range(-a, a), in_range(-a, a));
+}
+
+Vec3 unit(const Vec3& v) { return v.norm() > 1e-3 ? v.normalized() : Vec3(1, 0, 0); }
+
+// A valid overlapping pair: radii 0.2-0.6 mm, overlap up to 2% of the smaller radius,
+// velocities up to 0.1 m/s, spins up to 100 rad/s (v at n-1/2).
+struct PairCase {
+  PairKinematics k;
+  LinearContactParams p;
+  ContactState s;  // a valid stored state: |Fs| <= mu Fn, in the plane of s.n
+};
+
+rc::Gen<PairCase> pair_case() {
+  return rc::gen::apply(
+      [](double Ri, double Rj, double rel_overlap, Vec3 dir, Vec3 xi, Vec3 vi, Vec3 vj, Vec3 wi,
+         Vec3 wj, double mu, double fs_frac, Vec3 fs_dir, bool stored) {
+        PairCase c;
+        const Vec3 n = unit(dir);
+        const double Un = rel_overlap * std::min(Ri, Rj);
+        c.k = {xi, xi + (Ri + Rj - Un) * n, vi, vj, wi, wj, Ri, Rj};
+        c.p = {2e6, 2e6, mu};
+        if (stored) {
+          c.s.active = true;
+          c.s.n = n;
+          c.s.Fn = c.p.Kn * Un;
+          const Vec3 t = fs_dir - fs_dir.dot(n) * n;
+          c.s.Fs = t.norm() > 1e-6 ? Vec3(t.normalized() * fs_frac * mu * c.s.Fn) : Vec3::Zero();
+        }
+        return c;
+      },
+      in_range(2e-4, 6e-4), in_range(2e-4, 6e-4), in_range(1e-6, 0.02), vec_in(1.0),
+      vec_in(0.01), vec_in(0.1), vec_in(0.1), vec_in(100.0), vec_in(100.0), in_range(0.0, 1.0),
+      in_range(0.0, 1.0), vec_in(1.0), rc::gen::arbitrary<bool>());
+}
+
+constexpr double kDt = 5e-8;  // s, a typical step of the paper's specimen
+
+Eigen::Matrix3d rotation(const Vec3& axis, double angle) {
+  return Eigen::AngleAxisd(angle, unit(axis)).toRotationMatrix();
+}
+
+}  // namespace
+
+RC_GTEST_PROP(ContactLinear, NewtonThirdLawForForceAndTorqueAboutAnyPoint, ()) {
+  PairCase c = *pair_case();
+  const Vec3 p = *vec_in(0.1);
+  const PairForces F = contact_linear_step(c.p, c.s, c.k, kDt);
+  const double scale = F.Fj.norm() + 1e-30;
+  // Rounding of sums of products of magnitude |F| and |x| ~ 0.1 m: 1e-12 relative.
+  RC_ASSERT((F.Fi + F.Fj).norm() <= 1e-12 * scale);
+  const Vec3 total = F.Ti + F.Tj + (c.k.xi - p).cross(F.Fi) + (c.k.xj - p).cross(F.Fj);
+  RC_ASSERT(total.norm() <= 1e-12 * scale * (0.2 + p.norm()));
+}
+
+RC_GTEST_PROP(ContactLinear, InvariantUnderRigidMotion, ()) {
+  PairCase c = *pair_case();
+  const Eigen::Matrix3d R = rotation(*vec_in(1.0), *in_range(-3.0, 3.0));
+  const Vec3 shift = *vec_in(0.05);
+  PairCase m = c;
+  m.k.xi = R * c.k.xi + shift; m.k.xj = R * c.k.xj + shift;
+  m.k.vi = R * c.k.vi; m.k.vj = R * c.k.vj;
+  m.k.wi = R * c.k.wi; m.k.wj = R * c.k.wj;
+  m.s.n = R * c.s.n; m.s.Fs = R * c.s.Fs;
+  const PairForces a = contact_linear_step(c.p, c.s, c.k, kDt);
+  const PairForces b = contact_linear_step(m.p, m.s, m.k, kDt);
+  const double scale = a.Fj.norm() + 1e-30;
+  // Positions up to 0.06 m carry ~1e-17 m absolute rounding into an overlap of >= 2e-10 m, so
+  // forces agree to ~1e-6 relative at the smallest overlaps generated; 1e-5 bounds it.
+  RC_ASSERT((R * a.Fj - b.Fj).norm() <= 1e-5 * scale);
+  RC_ASSERT((R * a.Tj - b.Tj).norm() <= 1e-5 * scale * 1e-3);
+  RC_ASSERT(std::abs(a.slip - b.slip) <= 1e-5 * (std::abs(a.slip) + 1e-30) + 1e-25);
+}
+
+RC_GTEST_PROP(ContactLinear, ZeroForceAtZeroOverlap, ()) {
+  const PairCase c = *pair_case();
+  const LinearLawResult r = linear_contact_law(c.p, 0.0, *vec_in(1e-6), c.s.Fs);
+  RC_ASSERT(r.Fn == 0.0);
+  RC_ASSERT(r.Fs.norm() == 0.0);  // the Coulomb cap is mu * 0
+}
+
+RC_GTEST_PROP(ContactLinear, ShearForceWithinCoulombLimitAfterEveryUpdate, ()) {
+  PairCase c = *pair_case();
+  const int steps = *rc::gen::inRange(1, 50);
+  for (int n = 0; n < steps; ++n) {
+    contact_linear_step(c.p, c.s, c.k, kDt);
+    // The cap scales Fs by limit/|Fs|: one rounding of relative size 1e-15.
+    RC_ASSERT(c.s.Fs.norm() <= c.p.mu * c.s.Fn * (1.0 + 1e-14));
+    RC_ASSERT(std::abs(c.s.Fs.dot(c.s.n)) <= 1e-12 * (c.s.Fs.norm() + 1e-30));
+    c.k.xj += kDt * c.k.vj;
+    c.k.xi += kDt * c.k.vi;
+    if ((c.k.xj - c.k.xi).norm() >= c.k.Ri + c.k.Rj) break;
+  }
+}
+
+RC_GTEST_PROP(ContactLinear, NormalForceIsMinusGradientOfEnergy, ()) {
+  const PairCase c = *pair_case();
+  const Vec3 n = (c.k.xj - c.k.xi).normalized();
+  const double d = (c.k.xj - c.k.xi).norm();
+  const double h = 0.5 * (c.k.Ri + c.k.Rj - d);  // U is quadratic: any h below the overlap is exact
+  auto energy_at = [&](double dist) {
+    PairKinematics k = c.k;
+    k.xj = k.xi + dist * n;
+    k.vi = k.vj = k.wi = k.wj = Vec3::Zero();
+    ContactState s;  // fresh: no shear force, the energy is that of the normal spring alone
+    contact_linear_step(c.p, s, k, kDt);
+    return contact_energy(c.p, s);
+  };
+  PairKinematics k = c.k;
+  k.vi = k.vj = k.wi = k.wj = Vec3::Zero();
+  ContactState s;
+  const PairForces F = contact_linear_step(c.p, s, k, kDt);
+  const double dUdd = (energy_at(d + h) - energy_at(d - h)) / (2.0 * h);
+  // The central difference of a quadratic is exact; what remains is the overlap's rounding as
+  // a difference of distances ~1e-3 m (2e-19 m) against overlaps down to 2e-10 m: 1e-6.
+  RC_ASSERT(std::abs(F.Fj.dot(n) + dUdd) <= 1e-6 * std::abs(F.Fj.dot(n)));
+}
+
+RC_GTEST_PROP(ContactLinear, FrictionNeverAddsEnergyAndClosesTheShearBalance, ()) {
+  const PairCase c = *pair_case();
+  const double Un = *in_range(0.0, 2e-6);
+  const Vec3 raw = *vec_in(2e-6);
+  const Vec3 n = c.s.active ? c.s.n : Vec3(1, 0, 0);
+  const Vec3 dUs = raw - raw.dot(n) * n;
+  const Vec3 Fs_old = c.s.Fs - c.s.Fs.dot(n) * n;
+  const LinearLawResult r = linear_contact_law(c.p, Un, dUs, Fs_old);
+  RC_ASSERT(r.slip >= 0.0);
+  // Exact balance (SPEC 7): the trapezoidal work of the shear force on the increment equals the
+  // change of the shear spring energy plus the slip dissipation, whenever the booked slip is
+  // the exact one (it is clipped at 0 only in the reversal case documented in the kernel).
+  const double work = -0.5 * (Fs_old + r.Fs).dot(dUs);
+  const double dE = (r.Fs.squaredNorm() - Fs_old.squaredNorm()) / (2.0 * c.p.Ks);
+  const double exact = work - dE;
+  if (exact >= 0.0) {
+    // Sums of terms of size up to |F| |dUs|; rounding 1e-12 relative of the largest term.
+    const double scale = (Fs_old.norm() + r.Fs.norm()) * dUs.norm() + Fs_old.squaredNorm() / c.p.Ks;
+    RC_ASSERT(std::abs(r.slip - exact) <= 1e-12 * scale + 1e-30);
+  }
+}
+
+RC_GTEST_PROP(DampingLocal, NeverAddsEnergy, ()) {
+  const double alpha = *in_range(0.0, 0.99);
+  const Vec3 F = *vec_in(10.0), v = *vec_in(1.0);
+  const Vec3 d = local_damping(alpha, F, v);
+  RC_ASSERT(d.dot(v) <= 0.0);
+  for (int k = 0; k < 3; ++k) RC_ASSERT(std::abs(d[k]) == alpha * std::abs(F[k]) || v[k] == 0.0);
+}
+
+TEST(ContactLinear, SeriesStiffness) {
+  EXPECT_EQ(in_series(4e6, 4e6), 2e6);  // SPEC 2's example, exact in binary
+}

@@ -1,0 +1,71 @@
+// Small scenes built in code for the analytic and determinism tests.
+#pragma once
+#include <cstdint>
+#include <random>
+
+#include "io/scene_spec.hpp"
+
+namespace crumble::test {
+
+inline MaterialSpec glass(double friction) { return {"glass", 2600.0, 4.0e6, 4.0e6, friction}; }
+
+inline BallSpec ball(const Array3& x, double r, const Array3& v = {0, 0, 0}) {
+  BallSpec b;
+  b.material = 0;
+  b.position = x;
+  b.radius = r;
+  b.velocity = v;
+  return b;
+}
+
+inline WallSpec wall(const std::string& name, const Array3& point, const Array3& normal,
+                     double friction) {
+  WallSpec w;
+  w.name = name;
+  w.point = point;
+  w.normal = normal;
+  w.kn = 4.0e6;
+  w.ks = 4.0e6;
+  w.friction = friction;
+  return w;
+}
+
+inline StageSpec free_stage(std::int64_t steps) {
+  StageSpec s;
+  s.name = "free";
+  s.kind = StageKind::free;
+  s.steps = steps;
+  return s;
+}
+
+// n^3 balls of radius r on a jittered lattice in a closed box of six walls, random velocities
+// up to v_max (seeded), so that they collide with each other and with the walls.
+inline SceneSpec gas_in_box(int n, double r, double v_max, double friction, double damping,
+                            double dt, std::int64_t steps, std::uint64_t seed = 7) {
+  SceneSpec s;
+  s.path = "<gas_in_box>";
+  s.run.dt = dt;
+  s.run.local_damping = damping;
+  s.materials.push_back(glass(friction));
+  std::mt19937_64 rng(seed);
+  auto u = [&] { return double(rng() >> 11) * 0x1.0p-53 * 2.0 - 1.0; };
+  const double spacing = 2.2 * r, L = n * spacing;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) {
+        const Array3 x{(i + 0.5) * spacing + 0.05 * r * u(), (j + 0.5) * spacing + 0.05 * r * u(),
+                       (k + 0.5) * spacing + 0.05 * r * u()};
+        s.balls.push_back(ball(x, r, {v_max * u(), v_max * u(), v_max * u()}));
+      }
+  const char* names[6] = {"x-", "x+", "y-", "y+", "z-", "z+"};
+  for (int k = 0; k < 6; ++k) {
+    Array3 p{0, 0, 0}, nrm{0, 0, 0};
+    p[std::size_t(k / 2)] = (k % 2) ? L : 0.0;
+    nrm[std::size_t(k / 2)] = (k % 2) ? -1.0 : 1.0;
+    s.walls.push_back(wall(names[k], p, nrm, friction));
+  }
+  s.stages.push_back(free_stage(steps));
+  return s;
+}
+
+}  // namespace crumble::test

@@ -1,0 +1,171 @@
+// Analytic verification cases of the foundation (validation/README.md has the table): each
+// compares a run of the engine with a closed-form result.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "engine/scene_build.hpp"
+#include "io/scene_toml.hpp"
+#include "support/scene_builders.hpp"
+
+using namespace crumble;
+using namespace crumble::test;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+double ball_mass(double r) { return 2600.0 * 4.0 / 3.0 * kPi * r * r * r; }
+
+// Prints one row of the validation table, so the ctest log carries the observed numbers.
+void report(const char* quantity, double expected, double observed, double tol) {
+  std::printf("VALIDATION | %s | expected %.9g | observed %.9g | rel. error %.3g | tolerance %.3g\n",
+              quantity, expected, observed, std::abs(observed - expected) / std::abs(expected), tol);
+}
+
+}  // namespace
+
+// Two equal balls meet head-on (scenes/two_ball_impact.toml, the shared scene as it is).
+TEST(Analytic, HeadOnImpact) {
+  const SceneSpec spec = read_scene(CRUMBLE_SOURCE_DIR "/scenes/two_ball_impact.toml");
+  Simulation sim = build_simulation(spec);
+  const double m_eff = ball_mass(1e-3) / 2.0, Kn = 2.0e6, v_rel = 0.2;
+  const double T_expected = kPi * std::sqrt(m_eff / Kn);        // contact duration, s
+  const double overlap_expected = v_rel * std::sqrt(m_eff / Kn);  // largest overlap, m
+  const std::int64_t steps = std::llround(*spec.stages[0].duration / *spec.run.dt);
+  std::int64_t in_contact = 0;
+  double overlap_max = 0.0;
+  for (std::int64_t n = 0; n < steps; ++n) {
+    step(sim);
+    const Scene& s = sim.scene;
+    const double Un = s.r[0] + s.r[1] - (s.x[1] - s.x[0]).norm();
+    if (s.pairs.size() == 1 && s.pairs[0].state.active) ++in_contact;
+    overlap_max = std::max(overlap_max, Un);
+  }
+  const double dt = sim.scene.dt;
+  const double T = double(in_contact) * dt;
+  // Contact starts and ends within one step each: the duration is known to 2 dt.
+  const double tol_T = 2.0 * dt / T_expected;
+  report("impact: contact duration pi sqrt(m*/Kn) [s]", T_expected, T, tol_T);
+  EXPECT_NEAR(T, T_expected, 2.0 * dt);
+  // Positions are sampled every dt around a peak of curvature omega^2 overlap, and leapfrog's
+  // frequency error is (omega dt)^2/24: both under 1e-4 here (omega dt = 0.006).
+  report("impact: largest overlap v sqrt(m*/Kn) [m]", overlap_expected, overlap_max, 1e-4);
+  EXPECT_NEAR(overlap_max, overlap_expected, 1e-4 * overlap_expected);
+  // No damping, no friction: the balls leave at their incoming speed, up to the work error of
+  // switching the spring on and off inside a step, O((omega dt)^2) = 4e-5.
+  const double v_out = sim.scene.v[1].x();
+  report("impact: rebound speed [m/s]", 0.1, v_out, 1e-4);
+  EXPECT_NEAR(v_out, 0.1, 1e-4 * 0.1);
+  EXPECT_NEAR(sim.scene.v[0].x(), -0.1, 1e-4 * 0.1);
+}
+
+// A ball dropped onto a wall under gravity comes to rest at the overlap m g / Kn.
+TEST(Analytic, BallComesToRestOnWall) {
+  SceneSpec spec;
+  spec.path = "<drop>";
+  const double r = 1e-3;
+  spec.run.dt = 1e-7;
+  spec.run.gravity = {0, 0, -9.81};
+  spec.run.local_damping = 0.7;
+  spec.materials.push_back(glass(0.5));
+  spec.balls.push_back(ball({0, 0, r + 1e-5}, r));  // dropped from 10 um above the wall
+  spec.walls.push_back(wall("floor", {0, 0, 0}, {0, 0, 1}, 0.5));
+  spec.stages.push_back(free_stage(100000));
+  Simulation sim = build_simulation(spec);
+  for (int n = 0; n < 100000; ++n) step(sim);
+  const double expected = ball_mass(r) * 9.81 / in_series(4e6, 4e6);
+  const double overlap = r - sim.scene.x[0].z();
+  // At rest the spring balances the weight exactly; what is left is the decayed oscillation
+  // (local damping 0.7 removes most of it each half cycle; 300 cycles here): 1e-6 relative.
+  report("drop: resting overlap m g / Kn [m]", expected, overlap, 1e-6);
+  EXPECT_NEAR(overlap, expected, 1e-6 * expected);
+}
+
+// A ball launched sliding without spin on a frictional wall starts rolling at 5/7 of its speed.
+TEST(Analytic, SlidingBallRollsAtFiveSevenths) {
+  SceneSpec spec;
+  spec.path = "<slide>";
+  const double r = 1e-3, v0 = 0.1, mu = 0.5, g = 9.81;
+  spec.run.dt = 1e-7;
+  spec.run.gravity = {0, 0, -g};
+  spec.run.local_damping = 0.0;
+  spec.materials.push_back(glass(mu));
+  const double rest = ball_mass(r) * g / in_series(4e6, 4e6);
+  spec.balls.push_back(ball({0, 0, r - rest}, r, {v0, 0, 0}));  // at its static overlap
+  spec.walls.push_back(wall("floor", {0, 0, 0}, {0, 0, 1}, mu));
+  const double t_roll = 2.0 * v0 / (7.0 * mu * g);  // s, when sliding stops
+  const std::int64_t steps = std::llround(2.0 * t_roll / 1e-7);
+  spec.stages.push_back(free_stage(steps));
+  Simulation sim = build_simulation(spec);
+  double v_sum = 0.0;
+  std::int64_t samples = 0;
+  for (std::int64_t n = 0; n < steps; ++n) {
+    step(sim);
+    if (n > 3 * steps / 4) { v_sum += sim.scene.v[0].x(); ++samples; }
+  }
+  const double v_roll = v_sum / double(samples);
+  // Rolling leaves the shear spring oscillating with an amplitude of mu g / omega_s ~ 1e-5 m/s
+  // (1.6e-4 of the speed); the mean over many cycles is closer: 1e-3 is a safe bound.
+  report("slide: rolling speed 5/7 v0 [m/s]", 5.0 / 7.0 * v0, v_roll, 1e-3);
+  EXPECT_NEAR(v_roll, 5.0 / 7.0 * v0, 1e-3 * 5.0 / 7.0 * v0);
+  // Rolling without slip: v = w x r.
+  EXPECT_NEAR(sim.scene.w[0].y() * r, sim.scene.v[0].x(), 2e-3 * v0);
+}
+
+// Without damping, kinetic + strain energy (+ friction dissipation) is conserved; the error of
+// leapfrog with trapezoidal booking falls at second order in dt. Each contact that starts or
+// ends inside a step leaves an error ~ Kn (v dt)^2 times a factor set by where in the step it
+// happened, so a single collision scatters around the dt^2 law; the measure is the mean
+// |residual| after an ensemble of 64 seeded oblique collisions (random phase, size ratio and
+// impact parameter), which averages those factors out.
+double collision_ensemble_error(double dt, double friction) {
+  std::mt19937_64 rng(3);
+  auto u = [&] { return double(rng() >> 11) * 0x1.0p-53; };
+  double sum = 0.0;
+  const int cases = 64;
+  for (int k = 0; k < cases; ++k) {
+    const double r = 5e-4, v = 0.5, r2 = r * (0.8 + 0.4 * u());
+    const double gap = 1e-6 + u() * 2.0 * v * dt, b = 0.8 * r * u();
+    SceneSpec s;
+    s.path = "<collision>";
+    s.run.dt = dt;
+    s.run.local_damping = 0.0;
+    s.materials.push_back(glass(friction));
+    s.balls.push_back(ball({0, 0, 0}, r, {v, 0, 0}));
+    s.balls.push_back(ball({r + r2 + gap, b, 0}, r2, {-v, 0, 0}));
+    const std::int64_t steps = std::llround(3e-5 / dt);  // the contact lasts ~4e-6 s
+    s.stages.push_back(free_stage(steps));
+    Simulation sim = build_simulation(s);
+    double K0 = 0.0;
+    for (std::int64_t n = 0; n < steps; ++n) {
+      if (n == 0) sim.restart_ledger = true;
+      step(sim);
+      if (n == 0) K0 = sim.ledger.kinetic;
+    }
+    sum += std::abs(sim.ledger.residual()) / K0;
+  }
+  return sum / cases;
+}
+
+TEST(Analytic, EnergyErrorFallsAtSecondOrder) {
+  for (double friction : {0.0, 0.5}) {
+    double err[5];
+    for (int level = 0; level < 5; ++level) {
+      const double dt = 4e-8 / double(1 << level);
+      err[level] = collision_ensemble_error(dt, friction);
+      std::printf("VALIDATION | energy: mu %.1f, dt %.3g s, mean |residual| / E_k %.4g%s\n", friction,
+                  dt, err[level], level ? "" : " (omega dt = 0.07)");
+    }
+    for (int k = 0; k < 4; ++k) {
+      const double order = std::log2(err[k] / err[k + 1]);
+      std::printf("VALIDATION | energy: mu %.1f, order between dt levels %d and %d: %.3f\n", friction, k, k + 1, order);
+      // Second order; averaged over 64 phases the measured orders lie in 1.87-2.20 here, and
+      // the band 1.7-2.3 still fails a first- or third-order scheme.
+      EXPECT_GT(order, 1.7);
+      EXPECT_LT(order, 2.3);
+    }
+    EXPECT_LT(err[0], 1e-3);  // already small at the coarsest step
+  }
+}
