@@ -1,5 +1,8 @@
 # The `crumble` command, at build/bin/crumble.
 add_executable(crumble src/cli/main.cpp)
+if(CRUMBLE_VTK)
+  target_sources(crumble PRIVATE src/io/scene_frames.cpp)
+endif()
 target_link_libraries(crumble PRIVATE crumble_engine crumble_io CLI11::CLI11)
 if(CRUMBLE_VTK)
   target_link_libraries(crumble PRIVATE crumble_vtk)

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "breakage/psd.hpp"
@@ -16,7 +17,7 @@
 #include "io/run_output.hpp"
 #include "io/scene_toml.hpp"
 #ifdef CRUMBLE_HAVE_VTK
-#include "io/vtk_frames.hpp"
+#include "io/scene_frames.hpp"
 #include "io/vtk_read.hpp"
 #endif
 
@@ -112,7 +113,7 @@ std::string summary_json(const SceneSpec& spec, const std::string& hash, const S
     const StageResult& r = stages[k];
     j << (k ? "," : "") << "\n    {\"name\": \"" << r.name << "\", \"steps\": " << r.steps << ", \"dt\": " << r.dt
       << ", \"seconds\": " << r.seconds << ", \"bonds_intact_at_start\": " << r.bonds_intact_at_start
-      << ", \"bonds_broken\": " << r.bonds_broken << ", \"final\": {\"axial_strain\": " << r.last.axial_strain
+      << ", \"bonds_broken\": " << r.bonds_broken << ", \"bonds_overstressed_at_end\": " << r.bonds_overstressed << ", \"final\": {\"axial_strain\": " << r.last.axial_strain
       << ", \"volumetric_strain\": " << r.last.volumetric_strain << ", \"q\": " << r.last.q << ", \"p\": " << r.last.p
       << ", \"bond_broken_ratio\": " << r.last.bond_broken_ratio << ", \"breakage_index\": " << r.last.breakage_index
       << ", \"breakage_index_hardin\": " << r.last.breakage_index_hardin
@@ -148,42 +149,9 @@ int cmd_run(const std::string& path, std::string out_dir, const std::vector<std:
   };
   hooks.psd = [&](const Simulation&, double strain, const Fragments& f) { out.psd_snapshot(strain, f); };
 #ifdef CRUMBLE_HAVE_VTK
-  std::filesystem::create_directories(out_dir + "/frames");
-  PvdWriter pvd(out_dir + "/frames.pvd");
-  int frame_no = 0;
-  hooks.frame = [&](const Simulation& sm, const Fragments& f) {
-    const Scene& s = sm.scene;
-    std::vector<double> D(s.size());
-    std::vector<double> dl(s.size(), 0.0);
-    for (const Fragment& fr : f.list) dl[std::size_t(fr.label)] = fr.D;
-    for (std::size_t a = 0; a < s.size(); ++a) D[a] = dl[std::size_t(f.label[a])];
-    std::vector<Index> bi, bj;
-    std::vector<std::uint8_t> bs;
-    std::vector<double> sr, tr;
-    for (const Bond& b : s.bonds) {
-      const BondParams& q = s.bond_params[std::size_t(b.material)];
-      bi.push_back(b.i); bj.push_back(b.j); bs.push_back(b.state.intact);
-      sr.push_back(b.state.intact ? bond_sigma_max(b.state) / q.sigma_c : 0.0);
-      tr.push_back(b.state.intact ? bond_tau_max(b.state) / q.tau_c : 0.0);
-    }
-    FrameData fd{s.step, s.time, &s.x, &s.v, &s.w, &s.r, &f.label, &s.agglomerate, &D, &bi, &bj, &bs, &sr, &tr, {}};
-    if (has_box(s)) {
-      const Vec3 L = box_lengths(s);
-      const Vec3 o(s.walls[0].point.x(), s.walls[2].point.y(), s.walls[4].point.z());
-      for (int k = 0; k < 6; ++k) {
-        const int a = k / 2, b = (a + 1) % 3, c = (a + 2) % 3;
-        Vec3 p0 = o;
-        if (k % 2) p0[a] += L[a];
-        Vec3 eb = Vec3::Zero(), ec = Vec3::Zero();
-        eb[b] = L[b]; ec[c] = L[c];
-        fd.walls.push_back({p0, p0 + eb, p0 + eb + ec, p0 + ec});
-      }
-    }
-    char name[32];
-    std::snprintf(name, sizeof name, "frames/%06d.vtp", frame_no++);
-    write_frame_vtp(out_dir + "/" + name, fd);
-    pvd.add(s.time, name);
-  };
+  std::optional<FrameSeries> frames;
+  if (spec.output.frames_every > 0 || spec.output.frames_every_strain > 0.0) frames.emplace(out_dir);
+  hooks.frame = [&](const Simulation& sm, const Fragments& f) { frames->write(sm.scene, f); };
 #endif
   hooks.progress = print_progress;
 
@@ -207,6 +175,11 @@ int cmd_run(const std::string& path, std::string out_dir, const std::vector<std:
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.summary(summary_json(spec, hash, sim, stages, seconds, status));
   if (isatty(2)) std::fprintf(stderr, "\n");
+  for (const StageResult& r : stages)
+    std::printf("stage %-12s %lld steps in %.1f s, %lld of %lld bonds broke (%.2f%%)%s\n", r.name.c_str(),
+                (long long)r.steps, r.seconds, (long long)r.bonds_broken, (long long)r.bonds_intact_at_start,
+                r.bonds_intact_at_start ? 100.0 * double(r.bonds_broken) / double(r.bonds_intact_at_start) : 0.0,
+                r.bonds_overstressed ? (", " + std::to_string(r.bonds_overstressed) + " held past their strength").c_str() : "");
   std::printf("%s after %lld steps in %.1f s; results in %s/ (history.csv, summary.json, final.csv, breaks.csv, psd.csv)\n",
               code ? "stopped" : "done", (long long)sim.scene.step, seconds, out_dir.c_str());
   return code;

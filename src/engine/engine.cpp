@@ -157,7 +157,8 @@ void compute_forces(Simulation& sim) {
   for (std::size_t b = 0; b < s.bonds.size(); ++b) {
     Bond& B = s.bonds[b];
     if (!B.state.intact) continue;
-    const BondParams& q = s.bond_params[std::size_t(B.material)];
+    BondParams q = s.bond_params[std::size_t(B.material)];
+    q.breakable = q.breakable && !s.suspend_breakage;
     const BondResult F = bond_parallel_step(q, B.state, kinematics(s, B.i, B.j), s.dt);
     if (F.broke != BreakMode::none) {
       E.bond_released += F.released;

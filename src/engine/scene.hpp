@@ -78,6 +78,8 @@ struct Scene {
   // Friction that the current stage gives ball-ball contacts (SPEC 5); negative: min(mu_i, mu_j).
   double stage_friction = -1.0;
   double stage_intra_friction = -1.0;
+  // Set by a stage with unbreakable_bonds: bonds deform but cannot break.
+  bool suspend_breakage = false;
 
   std::size_t size() const { return x.size(); }
 };

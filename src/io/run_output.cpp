@@ -31,17 +31,18 @@ RunOutput::RunOutput(const std::string& dir) : dir_(dir) {
   if (ec) throw std::runtime_error("cannot create output folder " + dir + ": " + ec.message());
   history_ = open_file(dir + "/history.csv", "w");
   breaks_ = open_file(dir + "/breaks.csv", "w");
-  psd_ = open_file(dir + "/psd.csv", "w");
+  psd_.open(dir + "/psd.csv");
+  if (!psd_) throw std::runtime_error("cannot open " + dir + "/psd.csv for writing");
   std::fprintf(history_, "%s\n", kHistoryHeader);
   std::fprintf(breaks_, "step,time,bond,i,j,mode,x,y,z,energy\n");
-  std::fprintf(psd_, "strain,D,passing\n");
+  write_psd_header(psd_);
   check(history_, "history.csv");
   check(breaks_, "breaks.csv");
-  check(psd_, "psd.csv");
+  check_psd();
 }
 
 RunOutput::~RunOutput() {
-  for (std::FILE* f : {history_, breaks_, psd_})
+  for (std::FILE* f : {history_, breaks_})
     if (f) std::fclose(f);
 }
 
@@ -49,6 +50,11 @@ void RunOutput::check(std::FILE* f, const char* what) const {
   if (std::fflush(f) != 0 || std::ferror(f))
     throw std::runtime_error("cannot write " + dir_ + "/" + what + ": " + std::strerror(errno) +
                              " (disk full or folder not writable?)");
+}
+
+void RunOutput::check_psd() {
+  psd_.flush();
+  if (!psd_) throw std::runtime_error("cannot write " + dir_ + "/psd.csv (disk full or folder not writable?)");
 }
 
 void RunOutput::history_row(const Row& r) {
@@ -76,10 +82,8 @@ void RunOutput::new_breaks(Simulation& sim) {
 }
 
 void RunOutput::psd_snapshot(double strain, const Fragments& f) {
-  const Psd psd = mass_psd(f.list);
-  for (std::size_t k = 0; k < psd.D.size(); ++k)
-    std::fprintf(psd_, "%.17g,%.17g,%.17g\n", strain, psd.D[k], psd.passing[k]);
-  check(psd_, "psd.csv");
+  write_psd_rows(psd_, strain, mass_psd(f.list));
+  check_psd();
 }
 
 void RunOutput::final_state(const Scene& s, const Fragments& f) const {

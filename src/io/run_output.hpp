@@ -2,6 +2,7 @@
 // Every row is flushed as it is written, so a run killed part-way leaves complete rows behind.
 #pragma once
 #include <cstdio>
+#include <fstream>
 #include <string>
 
 #include "protocol/stages.hpp"
@@ -28,8 +29,9 @@ class RunOutput {
   std::string dir_;
   std::FILE* history_ = nullptr;
   std::FILE* breaks_ = nullptr;
-  std::FILE* psd_ = nullptr;
+  std::ofstream psd_;
   void check(std::FILE* f, const char* what) const;
+  void check_psd();
 };
 
 // The columns of history.csv, in order (SPEC 8, then the paper's E_d by subtraction).

@@ -331,11 +331,12 @@ const Keys kBallKeys = {"material", "position", "radius", "velocity",
                         "angular_velocity", "fixed", "force", "moment"};
 const Keys kStageKeys = {"name", "kind", "duration", "steps", "confining_stress", "friction",
                          "intra_friction", "stress_tolerance", "unbalanced_ratio", "max_steps",
-                         "platen_velocity", "axial_strain", "servo_gain", "servo_max_speed"};
-const Keys kFreeKeys = {"name", "kind", "duration", "steps"};
+                         "platen_velocity", "axial_strain", "servo_gain", "servo_max_speed",
+                         "unbreakable_bonds"};
+const Keys kFreeKeys = {"name", "kind", "duration", "steps", "unbreakable_bonds"};
 const Keys kIsotropicKeys = {"name", "kind", "confining_stress", "friction", "intra_friction",
                              "stress_tolerance", "unbalanced_ratio", "max_steps", "servo_gain",
-                             "servo_max_speed"};
+                             "servo_max_speed", "unbreakable_bonds"};
 const Keys kTriaxialKeys = {"name", "kind", "confining_stress", "friction", "intra_friction",
                             "platen_velocity", "axial_strain", "servo_gain", "servo_max_speed",
                             "max_steps"};
@@ -632,6 +633,7 @@ class SceneReader {
         if (st.duration && st.steps)
           s.fail_at(*s.find("steps"), "steps", "given together with duration", one);
         if (!st.duration && !st.steps) s.fail_missing("duration", one);
+        st.unbreakable_bonds = s.boolean("unbreakable_bonds", false);
         spec_.stages.push_back(st);
         continue;
       }
@@ -649,6 +651,7 @@ class SceneReader {
       st.axial_strain = s.number("axial_strain", kOpenUnit, st.axial_strain);
       st.servo_gain = s.number("servo_gain", kUpperUnit, st.servo_gain);
       st.servo_max_speed = s.number("servo_max_speed", kPositive, st.servo_max_speed);
+      if (st.kind == StageKind::isotropic) st.unbreakable_bonds = s.boolean("unbreakable_bonds", false);
       spec_.stages.push_back(st);
     }
   }

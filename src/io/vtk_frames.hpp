@@ -16,7 +16,8 @@
 //                ratios are NaN.
 //   field data   "step" (Int64), "TimeValue" (s; the name ParaView reads as the frame time)
 // Encoding: appended raw binary, zlib compressed, UInt64 block headers. Every file is written
-// under a temporary name (+ ".tmp") and renamed, so a killed run leaves no partial frame.
+// under a temporary name (+ ".tmp") and renamed: a killed run leaves no partial file under a
+// frame's name.
 //
 // Walls go to a separate small file (walls_path_for) so that ParaView colours balls and walls
 // independently: quads with the 4 corners in the given order (counter-clockwise seen from inside,

@@ -169,8 +169,8 @@ FrameRead read_frame_vtp(const std::string& path, std::optional<double> density)
     const vtkIdType* ids = nullptr;
     lines->GetCellAtId(k, count, ids);
     if (count != 2) {
-      fail(path, "line " + std::to_string(k) + " has " + std::to_string(count) +
-                     " points, a bond has 2");
+      fail(path,
+           "line " + std::to_string(k) + " has " + std::to_string(count) + " points, a bond has 2");
     }
     if (ids[0] < 0 || ids[0] >= n || ids[1] < 0 || ids[1] >= n || ids[0] == ids[1]) {
       fail(path, "line " + std::to_string(k) + " does not join two different points");

@@ -32,6 +32,15 @@ std::int64_t count_intact(const Scene& s) {
   return n;
 }
 
+std::int64_t count_overstressed(const Scene& s) {
+  std::int64_t n = 0;
+  for (const Bond& b : s.bonds) {
+    const BondParams& q = s.bond_params[std::size_t(b.material)];
+    n += b.state.intact && (bond_sigma_max(b.state) >= q.sigma_c || bond_tau_max(b.state) >= q.tau_c);
+  }
+  return n;
+}
+
 Fragments scene_fragments(const Scene& s) {
   std::vector<Index> bi(s.bonds.size()), bj(s.bonds.size());
   std::vector<std::uint8_t> intact(s.bonds.size());

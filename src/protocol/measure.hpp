@@ -40,6 +40,8 @@ struct Row {
 };
 
 std::int64_t count_intact(const Scene& s);
+// Intact bonds whose stress has reached a strength (only possible while breakage is suspended).
+std::int64_t count_overstressed(const Scene& s);
 Fragments scene_fragments(const Scene& s);
 // A history row, called after advance(): it reports step n, whose forces were just applied.
 Row measure(const Simulation& sim, const std::string& stage, const StageReference& ref,

@@ -31,6 +31,8 @@ void servo_walls(Scene& s, const StageSpec& st, const bool servo_axes[3]) {
 }
 
 struct StageRunner {
+  StageRunner(Simulation& sim_, const SceneSpec& spec_, const RunHooks& hooks_, const StageSpec& st_)
+      : sim(sim_), spec(spec_), hooks(hooks_), st(st_) {}
   Simulation& sim;
   const SceneSpec& spec;
   const RunHooks& hooks;
@@ -39,7 +41,7 @@ struct StageRunner {
   std::int64_t k = 0;  // steps done in this stage
   std::size_t next_psd = 0;
   double next_frame_strain = 0.0;
-  Clock::time_point t0 = Clock::now(), last_progress = Clock::now();
+  Clock::time_point t0{}, last_progress{};  // set by begin()
   Row last;
 
   // Called after each step: history rows, PSD snapshots, frames, progress.
@@ -81,9 +83,11 @@ struct StageRunner {
   // The first step of a stage also fixes its references (SPEC 5: at the start of shearing
   // strains and cumulative energies restart at zero, N_p and the initial PSD are recorded).
   void begin() {
+    t0 = last_progress = Clock::now();
     Scene& s = sim.scene;
     s.stage_friction = st.friction ? *st.friction : -1.0;
     s.stage_intra_friction = st.intra_friction ? *st.intra_friction : -1.0;
+    s.suspend_breakage = st.unbreakable_bonds;
     update_neighbors(sim, true);
     refresh_pair_friction(s);
     if (!spec.run.dt) s.dt = spec.run.dt_safety * critical_time_step(s);
@@ -116,7 +120,7 @@ std::vector<StageResult> run_stages(Simulation& sim, const SceneSpec& spec, cons
   std::vector<StageResult> results;
   Scene& s = sim.scene;
   for (const StageSpec& st : spec.stages) {
-    StageRunner run{sim, spec, hooks, st, {}, 0, 0, 0.0, {}, {}, {}};
+    StageRunner run(sim, spec, hooks, st);
     run.begin();
     StageResult res;
     res.name = st.name;
@@ -178,6 +182,8 @@ std::vector<StageResult> run_stages(Simulation& sim, const SceneSpec& spec, cons
     res.seconds = std::chrono::duration<double>(Clock::now() - run.t0).count();
     res.last = run.last;
     res.bonds_broken = res.bonds_intact_at_start - count_intact(s);
+    res.bonds_overstressed = count_overstressed(s);
+    s.suspend_breakage = false;
     results.push_back(res);
   }
   return results;

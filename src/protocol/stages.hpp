@@ -38,6 +38,8 @@ struct StageResult {
   double seconds = 0.0;         // wall time
   std::int64_t bonds_intact_at_start = 0;
   std::int64_t bonds_broken = 0;  // during the stage
+  std::int64_t bonds_overstressed = 0;  // intact bonds at or past their strength at the end
+                                        // (they break at the next step that may break them)
   Row last;                     // the final history row
 };
 

@@ -48,7 +48,7 @@ std::vector<std::pair<Index, Index>> pairs_within(const std::vector<Vec3>& x,
 // ends at least its R from each wall. Consumes from rng, in this order: N uniforms for the
 // diameters, then 3 N for the starting centres (sphere by sphere, x, y, z). Throws
 // std::invalid_argument if the spec is unusable (N < 1, a box edge or e0 not positive, a
-// scaled sphere wider than the box).
+// scaled sphere wider than the box), std::runtime_error if the packing does not come to rest.
 ExoPacking pack_exo_spheres(const SpecimenSpec& spec, Rng& rng);
 
 }  // namespace crumble

@@ -79,7 +79,7 @@ State five_balls() {
     s.v.push_back(Vec3(0.01 * i, -1.0 / 7.0, 3e-9 * i));
     s.w.push_back(Vec3(-2.0 * i, 1.0 / 9.0, 5.5));
     s.r.push_back(1e-3 * (1.0 + i / 7.0));
-    s.mass.push_back(2600.0 * s.r.back());
+    s.mass.push_back(1e-5 / (i + 3.0));  // kg
   }
   s.fragment = {0, 0, 0, 3, 3};
   s.agglomerate = {0, 0, 0, 0, 0};
@@ -114,6 +114,7 @@ TEST(WriteFrame, VtkReaderSeesTheSameBallsAndBonds) {
   const fs::path p = test_dir() / "frame.vtp";
   const State s = five_balls();
   write_frame_vtp(p, s.frame(123456789012, 0.0123456789));
+  EXPECT_FALSE(fs::exists(p.string() + ".tmp"));  // written under a temporary name, renamed
   auto pd = vtk_read(p);
   ASSERT_EQ(pd->GetNumberOfPoints(), 5);
   ASSERT_EQ(pd->GetNumberOfVerts(), 5);

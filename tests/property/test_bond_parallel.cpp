@@ -43,7 +43,8 @@ Vec3 draw_tangent(const Vec3& n) {
   return s * ((1.0 - c * c) * t0 + 2.0 * c * t1) / (1.0 + c * c);
 }
 Mat3 draw_rotation() {
-  return Eigen::Quaterniond(1.0, draw(-3, 3), draw(-3, 3), draw(-3, 3)).normalized().toRotationMatrix();
+  const Eigen::Quaterniond q(1.0, draw(-3.0, 3.0), draw(-3.0, 3.0), draw(-3.0, 3.0));
+  return q.normalized().toRotationMatrix();  // any angle up to 2 atan(3 sqrt 3) = 158 deg
 }
 
 // A freshly bonded pair (zero velocities) with random material, bond and time step.
@@ -65,11 +66,11 @@ Pair draw_pair(bool breakable) {
   return q;
 }
 BondState bond_of(const Pair& q) { return make_bond(q.k.xi, q.k.xj, q.k.Ri, q.k.Rj, q.lambda); }
-Vec3 normal_of(const PairKinematics& k) { const Vec3 d = k.xj - k.xi; return d / d.norm(); }
-Vec3 contact_point(const PairKinematics& k) {  // SPEC 2: xi + (Ri + g/2) n
-  const Vec3 d = k.xj - k.xi;
-  const double L = d.norm();
-  return k.xi + (k.Ri + 0.5 * (L - k.Ri - k.Rj)) * (d / L);
+// n and xc as the kernel writes them (SPEC 2: xc = xi + (Ri + g/2) n).
+Vec3 normal_of(const PairKinematics& k) { const Vec3 d = k.xj - k.xi; return d * (1.0 / d.norm()); }
+Vec3 contact_point(const PairKinematics& k) {
+  const double L = (k.xj - k.xi).norm();
+  return k.xi + (k.Ri + 0.5 * (L - k.Ri - k.Rj)) * normal_of(k);
 }
 // Contact-point velocity of j relative to i, written as the kernel does (SPEC 2).
 Vec3 rel_velocity(const PairKinematics& k) {
@@ -206,7 +207,8 @@ RC_GTEST_PROP(BondParallel, SmallIncrementsFollowTheStiffnesses, ()) {
   const PairKinematics k = pure_motion(q.k, mode, rate, t, draw_box(0.1));
   bond_parallel_step(q.p, s, k, q.dt);
   const double dU = rate * q.dt;  // m or rad, the one prescribed relative motion
-  const double kA = q.p.kn_bar * s.A, sA = q.p.ks_bar * s.A, sJ = q.p.ks_bar * s.J, kI = q.p.kn_bar * s.I;
+  const double kA = q.p.kn_bar * s.A, sA = q.p.ks_bar * s.A;  // N/m
+  const double sJ = q.p.ks_bar * s.J, kI = q.p.kn_bar * s.I;  // N m/rad
   const double dFbn = mode == Mode::opening ? kA * dU : 0.0;
   const Vec3 dFbs = mode == Mode::sliding ? Vec3(-sA * dU * t) : Vec3::Zero();
   const double dMbn = mode == Mode::twist ? -sJ * dU : 0.0;
@@ -214,12 +216,16 @@ RC_GTEST_PROP(BondParallel, SmallIncrementsFollowTheStiffnesses, ()) {
   // V and dTheta are sums of a few terms, each exact to an ulp or two of the speeds involved
   // (16 eps of the kinematic scale), and the stored values round to a few ulp of themselves
   // when added to and carried onto the (identical) plane (4 eps of old + new).
-  const double Vs = (k.vi.norm() + k.vj.norm() + (k.wi.norm() + k.wj.norm()) * (q.k.Ri + q.k.Rj)) * q.dt;
-  const double Ws = (k.wi.norm() + k.wj.norm()) * q.dt;
-  RC_ASSERT(std::abs(s.Fbn - s0.Fbn - dFbn) <= 16 * eps * kA * Vs + 4 * eps * (std::abs(s0.Fbn) + std::abs(s.Fbn)));
-  RC_ASSERT((s.Fbs - s0.Fbs - dFbs).norm() <= 16 * eps * sA * Vs + 4 * eps * (s0.Fbs.norm() + s.Fbs.norm()));
-  RC_ASSERT(std::abs(s.Mbn - s0.Mbn - dMbn) <= 16 * eps * sJ * Ws + 4 * eps * (std::abs(s0.Mbn) + std::abs(s.Mbn)));
-  RC_ASSERT((s.Mbs - s0.Mbs - dMbs).norm() <= 16 * eps * kI * Ws + 4 * eps * (s0.Mbs.norm() + s.Mbs.norm()));
+  const double R = q.k.Ri + q.k.Rj;
+  const double Us = (k.vi.norm() + k.vj.norm() + (k.wi.norm() + k.wj.norm()) * R) * q.dt;  // m
+  const double Ts = (k.wi.norm() + k.wj.norm()) * q.dt;                                  // rad
+  auto tol = [](double K_times_scale, double before, double after) {
+    return 16 * eps * K_times_scale + 4 * eps * (before + after);
+  };
+  RC_ASSERT(std::abs(s.Fbn - s0.Fbn - dFbn) <= tol(kA * Us, std::abs(s0.Fbn), std::abs(s.Fbn)));
+  RC_ASSERT((s.Fbs - s0.Fbs - dFbs).norm() <= tol(sA * Us, s0.Fbs.norm(), s.Fbs.norm()));
+  RC_ASSERT(std::abs(s.Mbn - s0.Mbn - dMbn) <= tol(sJ * Ts, std::abs(s0.Mbn), std::abs(s.Mbn)));
+  RC_ASSERT((s.Mbs - s0.Mbs - dMbs).norm() <= tol(kI * Ts, s0.Mbs.norm(), s.Mbs.norm()));
 }
 
 // Rate (m/s or rad/s) of a pure mode that raises its stress by strength / N_t per step (SPEC 3):
@@ -312,7 +318,9 @@ TEST(BondParallel, TensionSceneBreaksAtTheTensileStrength) {
   EXPECT_NEAR(step * dt, 2.5e-4, 1e-3 * 2.5e-4);
   // Linear spring: the trapezoidal work is exact, up to 2.5e4 roundings of the sum (1e-10).
   EXPECT_NEAR(res.released, work, 1e-10 * work);
-  EXPECT_NEAR(res.released, 0.5 * sq(F_c) / (4e12 * bond_pi * sq(lambda * r)), 2e-3 * res.released);
+  // 1/2 F^2 / (kn_bar A) with F within 0.1% of F_c: within 0.2%.
+  const double E_c = 0.5 * sq(F_c) / (4e12 * bond_pi * sq(lambda * r));  // J
+  EXPECT_NEAR(res.released, E_c, 2e-3 * E_c);
 }
 
 // Work of the bond on both balls over one leapfrog step: trapezoid of the forces and moments
@@ -356,11 +364,11 @@ RC_GTEST_PROP(BondParallel, StoredEnergyEqualsWorkOnTheBondExactly, ()) {
   RC_ASSERT(std::abs(E + W) <= 64 * eps * (W_abs + E));
 }
 
-// The physical path: ball i held at rest, ball j moves and spins at random (leapfrog). The
-// work-energy identity now holds to second order per step: the frame turns during the step
-// (n_old -> n_new, twist), so the old force seen in the new frame differs from the old force
-// by |F| times the turn angle, and j's lever arm changes. The bound below is that difference,
-// per step, by the triangle inequality (SPEC 3 carried through; see the derivation in the test).
+// The physical path: ball i held at rest, ball j moves and spins at random (leapfrog). Per step,
+// exactly, E_new - E_old = -1/2 (Fj' + Fj_new).V dt - 1/2 (Mj' + Mj_new).dTheta, where Fj', Mj'
+// are the old force and moment carried onto the new frame, while the trapezoidal work is
+// W = 1/2 (Fj_old + Fj_new).(vj dt) + 1/2 (Tj_old + Tj_new).(wj dt). Their sum D (below) is
+// second order: the frame turns during the step and j's lever arm xc - xj changes.
 RC_GTEST_PROP(BondParallel, StoredEnergyEqualsWorkAlongAnElasticPath, ()) {
   const Pair q = draw_pair(false);
   BondState s = bond_of(q);
@@ -375,10 +383,10 @@ RC_GTEST_PROP(BondParallel, StoredEnergyEqualsWorkAlongAnElasticPath, ()) {
     k.xj += q.dt * k.vj;
     const BondResult r = bond_parallel_step(q.p, s, k, q.dt);
     W += step_work(old, r, k, q.dt, &W_abs);
-    // D = 1/2 (Fj_old - Fj_old').V dt + 1/2 (Mj_old - Mj_old').dTheta
-    //   + 1/2 Fj_old.(wj x (a_old - a_new)) dt, primes: old values carried onto the new frame.
-    // A turn by angle phi moves a vector by at most phi |v|; the tilt angle between two unit
-    // normals is at most 1.1 |n_new - n_old| (arc/chord, small angles); twist is 1/2 |wj.n| dt.
+    // D = 1/2 (Fj_old - Fj').V dt + 1/2 (Mj_old - Mj').dTheta
+    //   + 1/2 Fj_old.(wj x (a_old - a_new)) dt, a = xc - xj, bounded term by term: a turn by angle phi moves a vector by at most phi |v|; the tilt
+    // between two unit normals is at most 1.1 |n_new - n_old| (arc/chord, small angles); the
+    // twist is 1/2 |wj.n| dt.
     const double dn = (s.n - n_old).norm();
     const double phi = 1.1 * dn + 0.5 * k.wj.norm() * q.dt;
     const double dF = std::abs(so.Fbn) * dn + phi * so.Fbs.norm();
@@ -427,7 +435,8 @@ RC_GTEST_PROP(BondParallel, RigidRotationCarriesTheStoredForces, ()) {
   // the stored value, itself at most the preload plus the increments.
   const double round = 32 * eps * (steps + 1);
   const double dFn = q.p.kn_bar * s.A * V_sum, dFs = q.p.ks_bar * s.A * V_sum;  // N
-  const double F0 = std::abs(Fbn0) + Fs_ref.norm() + dFn + dFs, M0 = std::abs(Mbn0) + Ms_ref.norm();
+  const double F0 = std::abs(Fbn0) + Fs_ref.norm() + dFn + dFs;  // N
+  const double M0 = std::abs(Mbn0) + Ms_ref.norm();                // N m
   RC_ASSERT(std::abs(s.Fbn - Fbn0) <= dFn + round * F0);
   RC_ASSERT((s.Fbs - Fs_ref).norm() <= dFs + round * F0);
   RC_ASSERT(std::abs(s.Mbn - Mbn0) <= round * M0);  // wj - wi = 0 exactly: no moment increment
@@ -440,7 +449,8 @@ RC_GTEST_PROP(RotateOntoPlane, IsARotationOntoTheNewPlane, ()) {
   const Vec3 n_old = draw_unit();
   const Vec3 n_new = (n_old + draw(0.0, 1.0) * draw_unit()).normalized();  // within 90 deg
   const double twist = draw(-0.2, 0.2);
-  const Vec3 v1 = draw(0.0, 10.0) * draw_tangent(n_old), v2 = draw(0.0, 10.0) * draw_tangent(n_old);
+  const Vec3 v1 = draw(0.0, 10.0) * draw_tangent(n_old);
+  const Vec3 v2 = draw(0.0, 10.0) * draw_tangent(n_old);
   const Vec3 r1 = rotate_onto_plane(v1, n_old, n_new, twist);
   const Vec3 r2 = rotate_onto_plane(v2, n_old, n_new, twist);
   // A handful of roundings in the Rodrigues and Cayley steps: 16 ulp of the lengths involved.
@@ -461,7 +471,7 @@ RC_GTEST_PROP(RotateOntoPlane, IsTheIdentityWithoutTurnAndATwistAboutTheNormal, 
   const Vec3 r = rotate_onto_plane(v, n, n, theta);
   const double sin_phi = v.cross(r).dot(n) / v.squaredNorm();
   // Cayley vs exact angle: |sin(2 atan(theta/2)) - sin(theta)| <= |theta|^3 / 12 (+ rounding).
-  RC_ASSERT(std::abs(sin_phi - std::sin(theta)) <= std::abs(theta * theta * theta) / 12 + 16 * eps);
+  RC_ASSERT(std::abs(sin_phi - std::sin(theta)) <= std::abs(sq(theta) * theta) / 12 + 16 * eps);
   RC_ASSERT(std::abs(r.norm() - v.norm()) <= 16 * eps * v.norm());
 }
 

@@ -1,0 +1,6 @@
+# viz: the paper's Figs. 3-9 as PNGs from run folders (viz/figures.py, matplotlib).
+# The test runs figures.py with Debian's /usr/bin/python3, which needs python3-matplotlib
+# (python3-numpy comes with it); no build step, so no target here.
+add_test(NAME figures
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/viz/test_figures.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_BINARY_DIR}/viz-test)

@@ -1,0 +1,61 @@
+#include "io/scene_frames.hpp"
+
+#include <filesystem>
+
+#include "engine/scene_build.hpp"
+
+namespace crumble {
+
+FrameSeries::FrameSeries(const std::string& dir)
+    : dir_(dir), balls_pvd_(dir + "/frames.pvd"), walls_pvd_(dir + "/walls.pvd") {
+  std::filesystem::create_directories(dir + "/frames");
+}
+
+void FrameSeries::write(const Scene& s, const Fragments& f) {
+  // Per ball: the D of its fragment (fragments are labelled by their smallest ball index).
+  std::vector<double> D_of_label(s.size(), 0.0), D(s.size());
+  for (const Fragment& g : f.list) D_of_label[std::size_t(g.label)] = g.D;
+  for (std::size_t a = 0; a < s.size(); ++a) D[a] = D_of_label[std::size_t(f.label[a])];
+  std::vector<Index> bi, bj;
+  std::vector<std::uint8_t> intact;
+  std::vector<double> sigma_ratio, tau_ratio;
+  for (const Bond& b : s.bonds) {
+    const BondParams& q = s.bond_params[std::size_t(b.material)];
+    bi.push_back(b.i);
+    bj.push_back(b.j);
+    intact.push_back(b.state.intact ? 1 : 0);
+    sigma_ratio.push_back(b.state.intact ? bond_sigma_max(b.state) / q.sigma_c : 0.0);
+    tau_ratio.push_back(b.state.intact ? bond_tau_max(b.state) / q.tau_c : 0.0);
+  }
+  FrameData fd;
+  fd.step = s.step;
+  fd.time = s.time;
+  fd.x = &s.x; fd.v = &s.v; fd.w = &s.w; fd.r = &s.r; fd.mass = &s.mass;
+  fd.fragment = &f.label; fd.agglomerate = &s.agglomerate; fd.fragment_D = &D;
+  fd.bond_i = &bi; fd.bond_j = &bj; fd.bond_intact = &intact;
+  fd.bond_sigma_ratio = &sigma_ratio; fd.bond_tau_ratio = &tau_ratio;
+  if (has_box(s)) {
+    // Quads with corners counter-clockwise seen from inside (right-hand normal inward).
+    const Vec3 L = box_lengths(s);
+    const Vec3 o(s.walls[0].point.x(), s.walls[2].point.y(), s.walls[4].point.z());
+    for (int k = 0; k < 6; ++k) {
+      const int a = k / 2, b = (a + 1) % 3, c = (a + 2) % 3;
+      Vec3 p0 = o, eb = Vec3::Zero(), ec = Vec3::Zero();
+      if (k % 2) p0[a] += L[a];
+      eb[b] = L[b];
+      ec[c] = L[c];
+      if (k % 2) fd.walls.push_back({p0, p0 + ec, p0 + eb + ec, p0 + eb});
+      else fd.walls.push_back({p0, p0 + eb, p0 + eb + ec, p0 + ec});
+    }
+  }
+  const std::string name = "frames/" + frame_file_name(s.step);
+  write_frame_vtp(dir_ + "/" + name, fd);
+  balls_pvd_.add(s.time, name);
+  if (!fd.walls.empty()) {
+    const std::string walls = walls_path_for(name);
+    walls_pvd_.add(s.time, walls);
+  }
+  ++count_;
+}
+
+}  // namespace crumble
