@@ -26,3 +26,7 @@ endif()
 # Benchmark (not a ctest test): ns per ball-step on a dense pressed pack.
 add_executable(bench_engine validation/bench/bench_engine.cpp)
 target_link_libraries(bench_engine PRIVATE crumble_engine)
+
+if(CRUMBLE_TESTS)
+  crumble_test(test_protocol SOURCES tests/golden/test_protocol.cpp LIBS crumble_engine)
+endif()

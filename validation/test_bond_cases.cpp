@@ -72,7 +72,7 @@ std::int64_t run_to_break(Simulation& sim, std::int64_t max_steps) {
 TEST(BondCases, TensilePairFromScene) {
   const SceneSpec spec = read_scene(CRUMBLE_SOURCE_DIR "/scenes/bonded_pair_tension.toml");
   Simulation sim = build_simulation(spec);
-  const double V = 0.1, dt = *spec.run.dt;
+  const double V = spec.balls[1].velocity[0], dt = *spec.run.dt;  // 0.1 m/s, 1e-8 s
   const double Fbn_c = kSigmaC * kA;                // N, 19.635
   const double Un_c = kSigmaC / kKnBar;             // m, 2.5e-5
   const double E_c = Fbn_c * Fbn_c / (2.0 * kKnBar * kA);  // J
@@ -101,16 +101,17 @@ TEST(BondCases, TensilePairFromScene) {
   EXPECT_NEAR(b.energy, E_c, 1e-4 * E_c);
   EXPECT_DOUBLE_EQ(sim.ledger.bond_released, b.energy);
   EXPECT_NEAR(b.time, double(b.step) * dt, 1e-9 * b.time);  // dt accumulated n times
+  // The bond centre is taken at x(n); the positions read here are x(n + 1), V dt further.
   EXPECT_NEAR(b.position.x(), 0.5 * (sim.scene.x[0].x() + sim.scene.x[1].x()), V * dt);
 
   // Ledger (SPEC 7), restarted after step 0 so the prescribed ball's constant kinetic energy
   // cancels. Up to step n-1 the trapezoidal work of the holding agent equals the bond energy
-  // exactly (linear spring); the break step books 1/2 (Fbn(n-1) + 0) V dt of work but releases
-  // 1/2 kn_bar A ((n+1) V dt)^2, so the balance is short by exactly 1/2 Fbn(n) V dt.
-  const double residual_exp = -0.5 * bs.Fbn * V * dt;
-  report("tension: energy residual -Fbn V dt / 2 [J]", residual_exp, sim.ledger.residual(), 1e-6);
-  // The residual is a difference of sums of 25000 terms of ~1e-4 J: rounding ~1e-15 J.
-  EXPECT_NEAR(sim.ledger.residual(), residual_exp, 1e-6 * std::abs(residual_exp));
+  // exactly (linear spring); the break step books 1/2 (Fbn(n-1) + 0) V dt of work and the bond
+  // releases its energy at the middle of that step, so the balance closes to rounding.
+  const double scale = E_c;
+  report("tension: energy residual (0 expected) / E_c", 1.0, 1.0 + sim.ledger.residual() / scale, 1e-9);
+  // Rounding of sums of 25000 terms that reach 2.5e-4 J: ~1e-15 J.
+  EXPECT_NEAR(sim.ledger.residual(), 0.0, 1e-9 * scale);
 
   // After the break the balls are apart (no contact) and nothing acts between them.
   double f_max = 0.0;

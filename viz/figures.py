@@ -110,8 +110,11 @@ def read_psd(path):
             raise ValueError(f"{path}: missing column(s) {', '.join(sorted(missing))}")
         blocks = {}
         for row in reader:
-            blocks.setdefault(float(row["strain"]), []).append((float(row["D"]),
-                                                                float(row["passing"])))
+            try:
+                point = (float(row["D"]), float(row["passing"]))
+                blocks.setdefault(float(row["strain"]), []).append(point)
+            except (TypeError, ValueError):  # TypeError: a short row gives None fields
+                raise ValueError(f"{path}:{reader.line_num}: not a row of numbers: {row}")
     out = []
     for strain in sorted(blocks):
         pts = sorted(blocks[strain])  # D ascending (crumble writes it so; sorting costs nothing)
@@ -236,9 +239,10 @@ def fig4(runs, unc, out_dir):
     fig, axes = panel_grid(len(with_psd), 6.4, sharex=True, sharey=True)
     for a, run in zip(axes, with_psd):
         colours = plt.cm.viridis(np.linspace(0.0, 0.85, len(run.psd)))
-        for (strain, D, passing), c in zip(run.psd, colours):
+        widths = np.linspace(3.0, 1.4, len(run.psd))  # later curves thinner: an unchanged
+        for (strain, D, passing), c, w in zip(run.psd, colours, widths):  # PSD stays visible
             # steps-post: F(D) of a discrete set of fragments is a step function of D.
-            a.plot(1e3 * D, 100.0 * passing, drawstyle="steps-post", color=c,
+            a.plot(1e3 * D, 100.0 * passing, drawstyle="steps-post", color=c, lw=w,
                    label=rf"$\varepsilon_a$ = {100.0 * strain:g} %")
         a.set_xscale("log")
         # Plain-number tick labels at 1-2-5 steps: the sizes span only ~1.5 decades, where
@@ -285,11 +289,10 @@ def fig6(runs, unc, out_dir):
                label=run.label)
         a.plot(run.eps_a(), 100.0 * run.cols["breakage_index_hardin"], color=run.colour,
                ls="--")
-    first = a.legend(loc="upper left")
-    a.add_artist(first)  # a second legend would otherwise replace the first
+    # One legend: the runs' colours (their solid lines), then the two line styles in grey.
     styles = [plt.Line2D([], [], color="dimgray", ls="-", label="Eq. 2 (linear D)"),
               plt.Line2D([], [], color="dimgray", ls="--", label="Hardin (log D)")]
-    a.legend(handles=styles, loc="lower right")
+    a.legend(handles=a.get_lines()[::2] + styles, loc="best")
     a.set_xlabel(r"axial strain $\varepsilon_a$ (%)")
     a.set_ylabel(r"relative breakage index $B_r$ (%)")
     a.set_title("Fig. 6  Relative breakage index")

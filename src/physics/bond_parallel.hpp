@@ -140,7 +140,15 @@ inline double bond_energy(const BondParams& p, const BondState& s) {
       out.broke = BreakMode::shear;
     }
     if (out.broke != BreakMode::none) {
-      out.released = bond_energy(p, s);  // booked as E_bond_released by the caller (SPEC 7)
+      // Released energy (SPEC 7), booked as E_bond_released by the caller: the bond's energy
+      // at the middle of the step in which it broke, E_new + 1/2 F_new . d (d: this step's
+      // increments, F.d = -Fbn dUn + Fbs.dUs + Mbn dTn + Mbs.dTs). The ledger books the balls'
+      // work over [n-1, n] trapezoidally and the broken bond applies nothing at n, so this is
+      // what the balls did not get back; releasing E_new instead would leave 1/2 F_new . d in
+      // the residual at every break, an error of first order in dt. For a pure mode it equals
+      // sqrt(E_old E_new); it is within one increment of the energy at the strength.
+      out.released = bond_energy(p, s) +
+                     0.5 * (-s.Fbn * dUn + s.Fbs.dot(dUs) + s.Mbn * dTn + s.Mbs.dot(dTs));
       s.intact = false;
       return out;
     }

@@ -253,6 +253,7 @@ RC_GTEST_PROP(BondParallel, BreaksWhenTheStressFirstReachesTheStrength, ()) {
   int broke_at = -1;
   for (int step = 1; step <= static_cast<int>(N_t) + 3 && broke_at < 0; ++step) {
     const double before = stress(s);
+    const double E_before = bond_energy(q.p, s);
     const BondResult res = bond_parallel_step(q.p, s, k, q.dt);
     if (res.broke == BreakMode::none) {
       RC_ASSERT(s.intact && stress(s) < strength);
@@ -264,7 +265,12 @@ RC_GTEST_PROP(BondParallel, BreaksWhenTheStressFirstReachesTheStrength, ()) {
     RC_ASSERT(res.Fj.isZero(0.0) && res.Fi.isZero(0.0) && res.Tj.isZero(0.0) && res.Ti.isZero(0.0));
     BondState at_failure = s;
     at_failure.intact = true;
-    RC_ASSERT(res.released == bond_energy(q.p, at_failure) && res.released > 0.0);
+    // A pure mode loads one component linearly, for which the energy at the middle of the step
+    // (what the kernel releases) is exactly sqrt(E_old E_new); the sliding mode's tilt of the
+    // frame and the rounding of ~N_t increments stay below 1e-9 relative.
+    const double E_at_failure = bond_energy(q.p, at_failure);
+    RC_ASSERT(res.released > 0.0);
+    RC_ASSERT(std::abs(res.released - std::sqrt(E_before * E_at_failure)) <= 1e-9 * E_at_failure);
     RC_ASSERT(bond_energy(q.p, s) == 0.0);
     const BondResult after = bond_parallel_step(q.p, s, k, q.dt);  // a broken bond is inert
     RC_ASSERT(after.Fj.isZero(0.0) && after.broke == BreakMode::none && after.released == 0.0);
@@ -301,12 +307,14 @@ TEST(BondParallel, TensionSceneBreaksAtTheTensileStrength) {
                    Vec3::Zero(), Vec3::Zero(), r, r};
   BondState s = make_bond(k.xi, k.xj, r, r, lambda);
   double work = 0.0;  // J, done by the pull on the bond: trapezoid of the bond's tension
+  double work_to_mid = 0.0;  // J, the same up to the middle of the last step
   BondResult res{};
   int step = 0;
   while (res.broke == BreakMode::none && step < 40000) {  // 4e-4 s, the scene's duration
     const double Fbn_old = s.Fbn, x_old = k.xj.x();
     k.xj += dt * k.vj;
     res = bond_parallel_step(p, s, k, dt);
+    work_to_mid = work + 0.5 * Fbn_old * (k.xj.x() - x_old);
     work += 0.5 * (Fbn_old + s.Fbn) * (k.xj.x() - x_old);
     ++step;
   }
@@ -316,8 +324,10 @@ TEST(BondParallel, TensionSceneBreaksAtTheTensileStrength) {
   EXPECT_NEAR(s.Fbn, F_c, 1e-3 * F_c);        // one step adds 4e-5 of F_c: well inside 0.1%
   EXPECT_NEAR(k.xj.x() - 1e-3, 2.5e-5, 1e-3 * 2.5e-5);
   EXPECT_NEAR(step * dt, 2.5e-4, 1e-3 * 2.5e-4);
-  // Linear spring: the trapezoidal work is exact, up to 2.5e4 roundings of the sum (1e-10).
-  EXPECT_NEAR(res.released, work, 1e-10 * work);
+  // Linear spring: the trapezoidal work is exact, up to 2.5e4 roundings of the sum (1e-10);
+  // the bond releases its energy at the middle of the break step.
+  EXPECT_NEAR(bond_energy(p, [&] { BondState b = s; b.intact = true; return b; }()), work, 1e-10 * work);
+  EXPECT_NEAR(res.released, work_to_mid, 1e-10 * work);
   // 1/2 F^2 / (kn_bar A) with F within 0.1% of F_c: within 0.2%.
   const double E_c = 0.5 * sq(F_c) / (4e12 * bond_pi * sq(lambda * r));  // J
   EXPECT_NEAR(res.released, E_c, 2e-3 * E_c);

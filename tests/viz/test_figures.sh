@@ -11,6 +11,8 @@ SRC=$1
 WORK=$2
 PY=/usr/bin/python3  # Debian's interpreter: it sees python3-matplotlib (see TOOLCHAIN.md)
 FIG="$SRC/viz/figures.py"
+PYTHONDONTWRITEBYTECODE=1  # importing figures.py must not leave viz/__pycache__ in the source tree
+export PYTHONDONTWRITEBYTECODE
 
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
