@@ -12,7 +12,9 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O2")
 set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g")
-add_compile_options(-ffp-contract=off -Wall -Wextra)
+# -fno-math-errno -fno-trapping-math are value-neutral (identical results, TOOLCHAIN.md): they let
+# sqrt compile to one instruction instead of a call guarded for errno.
+add_compile_options(-ffp-contract=off -fno-math-errno -fno-trapping-math -Wall -Wextra)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(CRUMBLE_TESTS "Build the tests" ON)

@@ -144,6 +144,7 @@ double collision_ensemble_error(double dt, double friction) {
       step(sim);
       if (n == 0) K0 = sim.ledger.kinetic;
     }
+    refresh_stored_energy(sim);
     sum += std::abs(sim.ledger.residual()) / K0;
   }
   return sum / cases;

@@ -109,6 +109,7 @@ TEST(BondCases, TensilePairFromScene) {
   // exactly (linear spring); the break step books 1/2 (Fbn(n-1) + 0) V dt of work and the bond
   // releases its energy at the middle of that step, so the balance closes to rounding.
   const double scale = E_c;
+  refresh_stored_energy(sim);
   report("tension: energy residual (0 expected) / E_c", 1.0, 1.0 + sim.ledger.residual() / scale, 1e-9);
   // Rounding of sums of 25000 terms that reach 2.5e-4 J: ~1e-15 J.
   EXPECT_NEAR(sim.ledger.residual(), 0.0, 1e-9 * scale);

@@ -111,7 +111,7 @@ std::string summary_json(const SceneSpec& spec, const std::string& hash, const S
   j << "  \"wall_seconds\": " << seconds << ",\n  \"stages\": [";
   for (std::size_t k = 0; k < stages.size(); ++k) {
     const StageResult& r = stages[k];
-    j << (k ? "," : "") << "\n    {\"name\": \"" << r.name << "\", \"steps\": " << r.steps << ", \"dt\": " << r.dt
+    j << (k ? "," : "") << "\n    {\"name\": \"" << r.name << "\", \"friction\": " << r.friction << ", \"steps\": " << r.steps << ", \"dt\": " << r.dt
       << ", \"seconds\": " << r.seconds << ", \"bonds_intact_at_start\": " << r.bonds_intact_at_start
       << ", \"bonds_broken\": " << r.bonds_broken << ", \"bonds_overstressed_at_end\": " << r.bonds_overstressed << ", \"final\": {\"axial_strain\": " << r.last.axial_strain
       << ", \"volumetric_strain\": " << r.last.volumetric_strain << ", \"q\": " << r.last.q << ", \"p\": " << r.last.p

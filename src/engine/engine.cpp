@@ -137,7 +137,6 @@ void compute_forces(Simulation& sim) {
   EnergyLedger& E = sim.ledger;
   const std::size_t N = s.size();
   for (std::size_t a = 0; a < N; ++a) { s.f[a].setZero(); s.t[a].setZero(); }
-  double strain = 0.0, bond_energy_sum = 0.0;
 
   for (Pair& p : s.pairs) {
     const double R = s.r[p.i] + s.r[p.j];
@@ -147,7 +146,6 @@ void compute_forces(Simulation& sim) {
       s.f[p.i] += F.Fi; s.f[p.j] += F.Fj;
       s.t[p.i] += F.Ti; s.t[p.j] += F.Tj;
       E.friction += F.slip;
-      strain += contact_energy(c, p.state);
     } else if (p.state.active) {
       E.contact_released += 0.5 * p.state.Fs.squaredNorm() / p.Ks;
       p.state = ContactState{};
@@ -168,7 +166,6 @@ void compute_forces(Simulation& sim) {
     }
     s.f[B.i] += F.Fi; s.f[B.j] += F.Fj;
     s.t[B.i] += F.Ti; s.t[B.j] += F.Tj;
-    bond_energy_sum += bond_energy(q, B.state);
   }
 
   for (Wall& W : s.walls) { W.force.setZero(); W.contacts = 0; }
@@ -185,14 +182,23 @@ void compute_forces(Simulation& sim) {
       W.force += F.F;
       ++W.contacts;
       E.friction += F.slip;
-      strain += contact_energy(c, p.state);
     } else if (p.state.active) {
       E.contact_released += 0.5 * p.state.Fs.squaredNorm() / p.Ks;
       p.state = ContactState{};
     }
   }
-  E.strain = strain;
-  E.bond = bond_energy_sum;
+}
+
+void refresh_stored_energy(Simulation& sim) {
+  const Scene& s = sim.scene;
+  double strain = 0.0, bond = 0.0;
+  for (const Pair& p : s.pairs)
+    if (p.state.active) strain += contact_energy({p.Kn, p.Ks, p.mu}, p.state);
+  for (const WallPair& p : s.wall_pairs)
+    if (p.state.active) strain += contact_energy({p.Kn, p.Ks, p.mu}, p.state);
+  for (const Bond& b : s.bonds) bond += bond_energy(s.bond_params[std::size_t(b.material)], b.state);
+  sim.ledger.strain = strain;
+  sim.ledger.bond = bond;
 }
 
 void advance(Simulation& sim) {
@@ -248,6 +254,7 @@ void advance(Simulation& sim) {
                              std::to_string(s.step) +
                              "; lower run.dt_safety (or run.dt) and check stiffnesses and masses");
   if (sim.restart_ledger) {
+    refresh_stored_energy(sim);
     E.restart();
     sim.restart_ledger = false;
   }

@@ -50,8 +50,12 @@ void update_neighbors(Simulation& sim, bool force = false);
 double critical_time_step(const Scene& s);
 
 // Pair, bond and wall forces at step n (positions x(n), velocities v(n-1/2)); books friction
-// and released energies and sets the stored terms of the ledger.
+// and released energies.
 void compute_forces(Simulation& sim);
+// Sets the stored terms E_strain and E_bond of the ledger from the contact and bond states of
+// the last compute_forces (they are needed only where a row is written, so the per-step loops
+// do not sum them).
+void refresh_stored_energy(Simulation& sim);
 // Books the works of [n-1, n], moves velocities to n+1/2, positions and walls to n+1.
 // Throws std::runtime_error naming the step if the state went non-finite.
 void advance(Simulation& sim);

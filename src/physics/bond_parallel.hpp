@@ -36,6 +36,10 @@ struct BondState {
   double A = 0.0;   // m^2, area pi Rb^2
   double I = 0.0;   // m^4, second moment of area pi Rb^4 / 4
   double J = 0.0;   // m^4, polar moment of area pi Rb^4 / 2
+  // Reciprocals fixed at creation, so the per-step stress check needs no division.
+  double inv_A = 0.0;     // 1/m^2
+  double Rb_by_I = 0.0;   // 1/m^3
+  double Rb_by_J = 0.0;   // 1/m^3
   double Fbn = 0.0;            // N, normal force, tension positive
   Vec3 Fbs = Vec3::Zero();     // N, shear force on j, in the bond plane
   double Mbn = 0.0;            // N m, twisting moment on j (about n)
@@ -68,6 +72,9 @@ inline BondState make_bond(const Vec3& xi, const Vec3& xj, double Ri, double Rj,
   s.A = bond_pi * Rb2;
   s.I = bond_pi * Rb2 * Rb2 / 4.0;
   s.J = bond_pi * Rb2 * Rb2 / 2.0;
+  s.inv_A = 1.0 / s.A;
+  s.Rb_by_I = s.Rb / s.I;
+  s.Rb_by_J = s.Rb / s.J;
   const Vec3 d = xj - xi;
   s.n = d * (1.0 / d.norm());  // as in bond_parallel_step, so an unmoved pair has the same n
   return s;
@@ -75,13 +82,13 @@ inline BondState make_bond(const Vec3& xi, const Vec3& xj, double Ri, double Rj,
 
 // Pa: largest normal stress on the bond's rim, tension positive (SPEC 3): Fbn / A + |Mbs| Rb / I.
 inline double bond_sigma_max(const BondState& s) {
-  return s.Fbn / s.A + s.Mbs.norm() * s.Rb / s.I;
+  return s.Fbn * s.inv_A + s.Mbs.norm() * s.Rb_by_I;
 }
 
 // Pa: largest shear stress on the bond's rim (SPEC 3): |Fbs| / A + |Mbn| Rb / J.
 inline double bond_tau_max(const BondState& s) {
   const double Mbn_abs = s.Mbn < 0.0 ? -s.Mbn : s.Mbn;
-  return s.Fbs.norm() / s.A + Mbn_abs * s.Rb / s.J;
+  return s.Fbs.norm() * s.inv_A + Mbn_abs * s.Rb_by_J;
 }
 
 // J: elastic energy stored in one bond (SPEC 7, E_bond term); 0 for a broken bond, which

@@ -52,8 +52,9 @@ Fragments scene_fragments(const Scene& s) {
   return find_fragments(s.x, s.r, s.mass, bi, bj, intact);
 }
 
-Row measure(const Simulation& sim, const std::string& stage, const StageReference& ref,
+Row measure(Simulation& sim, const std::string& stage, const StageReference& ref,
             const Fragments& now) {
+  refresh_stored_energy(sim);
   const Scene& s = sim.scene;
   Row row;
   row.step = s.step - 1;

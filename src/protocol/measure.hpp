@@ -44,7 +44,7 @@ std::int64_t count_intact(const Scene& s);
 std::int64_t count_overstressed(const Scene& s);
 Fragments scene_fragments(const Scene& s);
 // A history row, called after advance(): it reports step n, whose forces were just applied.
-Row measure(const Simulation& sim, const std::string& stage, const StageReference& ref,
+Row measure(Simulation& sim, const std::string& stage, const StageReference& ref,
             const Fragments& now);
 
 }  // namespace crumble

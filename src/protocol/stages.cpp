@@ -51,8 +51,11 @@ struct StageRunner {
     const double strain = st.kind == StageKind::triaxial
                               ? (ref.L0.z() - box_stress(sim.scene, sim.scene.dt).L.z()) / ref.L0.z()
                               : 0.0;
+    // The last row reports step n while the stage stops on the strain at n+1: snapshots up to
+    // the stage's target are all written by the end of the stage.
+    const double reached = final_row ? std::max(strain, st.axial_strain) : strain;
     const bool psd_due = st.kind == StageKind::triaxial && next_psd < out.psd_at_strain.size() &&
-                         strain >= out.psd_at_strain[next_psd];
+                         reached >= out.psd_at_strain[next_psd];
     const bool frame_due =
         (out.frames_every > 0 && k % out.frames_every == 0) ||
         (st.kind == StageKind::triaxial && out.frames_every_strain > 0.0 && strain >= next_frame_strain);
@@ -62,7 +65,7 @@ struct StageRunner {
         last = measure(sim, st.name, ref, now);
         if (hooks.row) hooks.row(sim, last);
       }
-      while (psd_due && next_psd < out.psd_at_strain.size() && strain >= out.psd_at_strain[next_psd]) {
+      while (psd_due && next_psd < out.psd_at_strain.size() && reached >= out.psd_at_strain[next_psd]) {
         if (hooks.psd) hooks.psd(sim, out.psd_at_strain[next_psd], now);
         ++next_psd;
       }
@@ -124,6 +127,7 @@ std::vector<StageResult> run_stages(Simulation& sim, const SceneSpec& spec, cons
     run.begin();
     StageResult res;
     res.name = st.name;
+    res.friction = st.friction ? *st.friction : -1.0;
     res.dt = s.dt;
     if (st.kind != StageKind::free && !has_box(s))
       throw StageFailure("stage '" + st.name + "' needs the six box walls of [specimen]");

@@ -33,6 +33,7 @@ struct RunHooks {
 
 struct StageResult {
   std::string name;
+  double friction = -1.0;       // contact friction of the stage, -1: the materials' own
   std::int64_t steps = 0;
   double dt = 0.0;              // s, used in this stage
   double seconds = 0.0;         // wall time

@@ -81,6 +81,7 @@ ShearRun shear(bool breakable, double mu, double strain, double dt_safety = 0.8)
   RunHooks hooks;
   hooks.row = [&](const Simulation&, const Row& r) { run.rows.push_back(r); };
   run.result = run_stages(run.sim, spec, hooks);
+  refresh_stored_energy(run.sim);
   return run;
 }
 
