@@ -1,10 +1,16 @@
 # The `crumble` command, at build/bin/crumble.
-add_executable(crumble src/cli/main.cpp)
 if(CRUMBLE_VTK)
-  target_sources(crumble PRIVATE src/io/scene_frames.cpp)
+  # The run's VTK time series, from the engine's Scene (io floor: engine + vtk below it).
+  add_library(crumble_frames STATIC src/io/scene_frames.cpp)
+  target_link_libraries(crumble_frames PUBLIC crumble_engine crumble_vtk)
 endif()
+add_executable(crumble src/cli/main.cpp)
 target_link_libraries(crumble PRIVATE crumble_engine crumble_io CLI11::CLI11)
 if(CRUMBLE_VTK)
-  target_link_libraries(crumble PRIVATE crumble_vtk)
+  target_link_libraries(crumble PRIVATE crumble_frames)
   target_compile_definitions(crumble PRIVATE CRUMBLE_HAVE_VTK)
+endif()
+
+if(CRUMBLE_VTK AND CRUMBLE_TESTS)
+  crumble_test(test_analyze SOURCES tests/io/test_analyze.cpp LIBS crumble_frames)
 endif()

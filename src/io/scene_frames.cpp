@@ -6,10 +6,18 @@
 
 namespace crumble {
 
-FrameSeries::FrameSeries(const std::string& dir)
-    : dir_(dir), balls_pvd_(dir + "/frames.pvd"), walls_pvd_(dir + "/walls.pvd") {
+namespace {
+
+// The folders must exist before the .pvd writers start their (empty) collections.
+const std::string& with_frames_folder(const std::string& dir) {
   std::filesystem::create_directories(dir + "/frames");
+  return dir;
 }
+
+}  // namespace
+
+FrameSeries::FrameSeries(const std::string& dir)
+    : dir_(with_frames_folder(dir)), balls_pvd_(dir + "/frames.pvd"), walls_pvd_(dir + "/walls.pvd") {}
 
 void FrameSeries::write(const Scene& s, const Fragments& f) {
   // Per ball: the D of its fragment (fragments are labelled by their smallest ball index).

@@ -1,0 +1,154 @@
+// Golden runs (issue 6): the paper's trends on the default scene, reference numbers kept in
+// plain text next to this file, and a bit-exact state hash for a short run.
+//   CRUMBLE_REGENERATE=1 build/bin/test_golden   rewrites tests/golden/reference/*.txt
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include "engine/scene_build.hpp"
+#include "io/scene_toml.hpp"
+#include "protocol/stages.hpp"
+
+using namespace crumble;
+
+namespace {
+
+const std::string kScene = CRUMBLE_SOURCE_DIR "/scenes/small_triaxial.toml";
+const std::string kRefDir = CRUMBLE_SOURCE_DIR "/tests/golden/reference/";
+bool regenerate() { return std::getenv("CRUMBLE_REGENERATE") != nullptr; }
+
+std::map<std::string, double> read_reference(const std::string& file) {
+  std::map<std::string, double> ref;
+  std::ifstream in(kRefDir + file);
+  std::string key;
+  double value;
+  while (in >> key >> value) ref[key] = value;
+  return ref;
+}
+
+struct SweepRun {
+  double mu;
+  std::vector<Row> rows;
+  double peak_q = 0, peak_ratio = 0;
+};
+
+// One isotropic state of the default scene, then shearing at each friction from it; two
+// shearing runs at a time (each Simulation is independent, so threads change no result).
+std::vector<SweepRun>& sweep() {
+  static std::vector<SweepRun> runs;
+  if (!runs.empty()) return runs;
+  const SceneSpec spec = read_scene(kScene);
+  Simulation iso = build_simulation(spec);
+  SceneSpec iso_only = spec;
+  iso_only.stages = {spec.stages[0]};
+  run_stages(iso, iso_only, {});
+  for (double mu : {0.2, 0.4, 0.6, 0.8}) runs.push_back({mu, {}});
+  auto shear = [&](SweepRun& run) {
+    Simulation sim = iso;
+    SceneSpec s = spec;
+    s.stages = {spec.stages[1]};
+    s.stages[0].friction = run.mu;
+    RunHooks hooks;
+    hooks.row = [&](const Simulation&, const Row& r) { run.rows.push_back(r); };
+    run_stages(sim, s, hooks);
+    for (const Row& r : run.rows) {
+      run.peak_q = std::max(run.peak_q, r.q);
+      run.peak_ratio = std::max(run.peak_ratio, r.stress_ratio);
+    }
+  };
+  for (std::size_t k = 0; k < runs.size(); k += 2) {
+    std::thread other([&] { shear(runs[k + 1]); });
+    shear(runs[k]);
+    other.join();
+  }
+  std::ostringstream table;
+  table << "mu peak_q peak_q/p eps_v_end B_b_end B_r_end B_r_hardin_end\n";
+  for (const SweepRun& r : runs)
+    table << r.mu << " " << r.peak_q << " " << r.peak_ratio << " " << r.rows.back().volumetric_strain
+          << " " << r.rows.back().bond_broken_ratio << " " << r.rows.back().breakage_index << " "
+          << r.rows.back().breakage_index_hardin << "\n";
+  std::printf("%s", table.str().c_str());
+  if (regenerate()) {
+    std::ofstream out(kRefDir + "small_sweep.txt");
+    out.precision(10);
+    for (const SweepRun& r : runs) {
+      out << "peak_q@" << r.mu << " " << r.peak_q << "\n";
+      out << "B_b_end@" << r.mu << " " << r.rows.back().bond_broken_ratio << "\n";
+    }
+  }
+  return runs;
+}
+
+}  // namespace
+
+// A short run is bit-exact within one build: 2000 free steps of the default specimen.
+TEST(Golden, ShortRunStateHash) {
+  SceneSpec spec = read_scene(kScene);
+  StageSpec relax;
+  relax.name = "relax";
+  relax.kind = StageKind::free;
+  relax.steps = 2000;
+  spec.stages = {relax};
+  Simulation sim = build_simulation(spec);
+  run_stages(sim, spec, {});
+  char hash[20];
+  std::snprintf(hash, sizeof hash, "%016llx", (unsigned long long)state_hash(sim.scene));
+  const std::string file = kRefDir + "short_run_hash.txt";
+  if (regenerate()) std::ofstream(file) << hash << "\n";
+  std::string expected;
+  std::ifstream(file) >> expected;
+  EXPECT_EQ(expected, hash) << "regenerate with CRUMBLE_REGENERATE=1 if the change of bits is intended";
+}
+
+TEST(Golden, PeakStrengthRisesWithFriction) {
+  const auto& runs = sweep();
+  for (std::size_t k = 1; k < runs.size(); ++k) {
+    EXPECT_GT(runs[k].peak_q, runs[k - 1].peak_q) << "mu " << runs[k].mu;
+    EXPECT_GT(runs[k].peak_ratio, runs[k - 1].peak_ratio) << "mu " << runs[k].mu;
+  }
+}
+
+TEST(Golden, DilationRisesWithFriction) {
+  const auto& runs = sweep();
+  // eps_v is compression positive: more dilation is a more negative eps_v at the end.
+  for (std::size_t k = 1; k < runs.size(); ++k)
+    EXPECT_LT(runs[k].rows.back().volumetric_strain, runs[k - 1].rows.back().volumetric_strain)
+        << "mu " << runs[k].mu;
+}
+
+TEST(Golden, BreakageRisesWithFriction) {
+  const auto& runs = sweep();
+  for (std::size_t k = 1; k < runs.size(); ++k) {
+    EXPECT_GT(runs[k].rows.back().bond_broken_ratio, runs[k - 1].rows.back().bond_broken_ratio) << "mu " << runs[k].mu;
+    EXPECT_GT(runs[k].rows.back().breakage_index, runs[k - 1].rows.back().breakage_index) << "mu " << runs[k].mu;
+  }
+}
+
+TEST(Golden, BondRatioAtLeastBreakageIndexAndLedgerCloses) {
+  for (const SweepRun& run : sweep())
+    for (const Row& r : run.rows) {
+      EXPECT_GE(r.bond_broken_ratio, r.breakage_index) << "mu " << run.mu << " step " << r.step;
+      EXPECT_LE(std::abs(r.E.residual()), 1e-3 * std::abs(r.E.boundary) + 1e-12) << "mu " << run.mu;
+    }
+}
+
+// The reference numbers of this build: equal bits on the machine that wrote them; elsewhere
+// (another compiler or CPU) the chaotic dynamics diverge after ~1e4 steps, and the tolerance is
+// the scatter between specimens of this size (see tests/golden/README.md).
+TEST(Golden, ReferenceNumbers) {
+  const auto& runs = sweep();
+  const auto ref = read_reference("small_sweep.txt");
+  ASSERT_FALSE(ref.empty()) << "no reference: run with CRUMBLE_REGENERATE=1";
+  for (const SweepRun& r : runs) {
+    std::ostringstream mu;
+    mu << r.mu;
+    EXPECT_NEAR(r.peak_q, ref.at("peak_q@" + mu.str()), 0.15 * ref.at("peak_q@" + mu.str()));
+    EXPECT_NEAR(r.rows.back().bond_broken_ratio, ref.at("B_b_end@" + mu.str()),
+                0.5 * ref.at("B_b_end@" + mu.str()) + 1e-3);
+  }
+}

@@ -1,0 +1,51 @@
+// `crumble analyze` reads a frame back and finds the fragments again: on a frame written by a
+// run they must equal the in-run fragments of that step (labels, sizes, masses, bit for bit).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "engine/scene_build.hpp"
+#include "io/scene_frames.hpp"
+#include "io/vtk_read.hpp"
+#include "protocol/measure.hpp"
+
+using namespace crumble;
+
+TEST(Analyze, FrameGivesTheInRunFragments) {
+  SceneSpec spec;
+  spec.path = "<analyze>";
+  spec.materials.push_back({"ball", 2600.0, 4e6, 4e6, 0.5});
+  spec.bond_materials.push_back({"pb", 4e12, 4e12, 1e8, 1e8, 0.5, true});
+  SpecimenSpec sp;
+  sp.box = {8.33e-3, 8.33e-3, 8.33e-3};
+  sp.agglomerates = 12;
+  sp.void_ratio = 0.429;
+  sp.psd.diameter = {2.8e-3, 5.0e-3};
+  sp.psd.passing = {0.0, 1.0};
+  sp.ball_material = 0;
+  sp.bond_material = 0;
+  spec.specimen = sp;
+  spec.box_walls = BoxWallsSpec{4e6, 4e6, 0.0};
+  Simulation sim = build_simulation(spec);
+  // Break every seventh bond so that agglomerates split into several fragments.
+  for (std::size_t b = 0; b < sim.scene.bonds.size(); b += 7) sim.scene.bonds[b].state.intact = false;
+  for (int n = 0; n < 50; ++n) step(sim);
+  const Fragments in_run = scene_fragments(sim.scene);
+  ASSERT_GT(in_run.list.size(), 12u);  // the breaking really split agglomerates
+
+  const std::string dir = CRUMBLE_BINARY_DIR "/test_analyze_out";
+  std::filesystem::remove_all(dir);
+  FrameSeries frames(dir);
+  frames.write(sim.scene, in_run);
+  const FrameRead fr = read_frame_vtp(dir + "/frames/" + frame_file_name(sim.scene.step));
+  const Fragments read = find_fragments(fr.x, fr.r, fr.mass, fr.bond_i, fr.bond_j, fr.intact);
+  ASSERT_EQ(read.list.size(), in_run.list.size());
+  EXPECT_EQ(read.label, in_run.label);
+  for (std::size_t k = 0; k < read.list.size(); ++k) {
+    EXPECT_EQ(read.list[k].label, in_run.list[k].label);
+    EXPECT_EQ(read.list[k].balls, in_run.list[k].balls);
+    EXPECT_EQ(read.list[k].mass, in_run.list[k].mass);  // masses stored in the frame, doubles
+    EXPECT_EQ(read.list[k].D, in_run.list[k].D);        // positions stored as doubles
+  }
+  EXPECT_EQ(fr.step, sim.scene.step);
+}
