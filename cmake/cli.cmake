@@ -14,3 +14,8 @@ endif()
 if(CRUMBLE_VTK AND CRUMBLE_TESTS)
   crumble_test(test_analyze SOURCES tests/io/test_analyze.cpp LIBS crumble_frames)
 endif()
+
+if(CRUMBLE_TESTS)
+  add_test(NAME cli COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/test_cli.sh ${PROJECT_SOURCE_DIR}
+           $<TARGET_FILE:crumble> ${CMAKE_BINARY_DIR}/cli-test)
+endif()

@@ -5,7 +5,9 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -24,6 +26,10 @@
 using namespace crumble;
 
 namespace {
+
+// Set by SIGINT/SIGTERM: the run finishes its step, writes its files and exits with 130.
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop = true; }
 
 std::uint64_t fnv1a(const std::string& text, std::uint64_t h = 1469598103934665603ull) {
   for (unsigned char c : text) { h ^= c; h *= 1099511628211ull; }
@@ -154,12 +160,19 @@ int cmd_run(const std::string& path, std::string out_dir, const std::vector<std:
   hooks.frame = [&](const Simulation& sm, const Fragments& f) { frames->write(sm.scene, f); };
 #endif
   hooks.progress = print_progress;
+  hooks.should_stop = [] { return g_stop.load(); };
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
 
   std::vector<StageResult> stages;
   std::string status = "completed";
   int code = 0;
   try {
     stages = run_stages(sim, spec, hooks);
+  } catch (const Interrupted& e) {
+    std::fprintf(stderr, "\n%s\n", e.what());
+    status = std::string("interrupted: ") + e.what();
+    code = 130;
   } catch (const StageFailure& e) {
     std::fprintf(stderr, "\nerror: %s\n", e.what());
     status = std::string("failed: ") + e.what();

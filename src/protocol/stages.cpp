@@ -75,6 +75,14 @@ struct StageRunner {
           next_frame_strain += out.frames_every_strain;
       }
     }
+    if (hooks.should_stop && (k & 255) == 0 && hooks.should_stop()) {
+      if (!final_row) {  // leave a row for the step it stopped at
+        last = measure(sim, st.name, ref, scene_fragments(sim.scene));
+        if (hooks.row) hooks.row(sim, last);
+      }
+      throw Interrupted("interrupted in stage '" + st.name + "' after step " +
+                        std::to_string(sim.scene.step - 1) + "; the files hold every row up to it");
+    }
     const auto t = Clock::now();
     if (hooks.progress && (k & 255) == 0 && t - last_progress > std::chrono::seconds(2)) {
       last_progress = t;

@@ -29,7 +29,11 @@ struct RunHooks {
   std::function<void(const Simulation&, double strain, const Fragments&)> psd;  // psd_at_strain
   std::function<void(const Simulation&, const Fragments&)> frame;  // VTK frames
   std::function<void(const Progress&)> progress;  // about every 2 s of wall time
+  std::function<bool()> should_stop;  // asked every 256 steps; true: stop after this step
 };
+
+// A run stopped from outside (SIGINT/SIGTERM) between two steps.
+struct Interrupted : StageFailure { using StageFailure::StageFailure; };
 
 struct StageResult {
   std::string name;

@@ -1,0 +1,40 @@
+#!/bin/sh
+# CLI contract (SPEC 8): clear errors with non-zero exits, `check` prints the plan, a SIGTERM
+# stops a run cleanly (exit 130) with complete rows and a summary.
+#   test_cli.sh SOURCE_DIR CRUMBLE_BINARY WORK_DIR
+set -u
+src=$1; crumble=$2; work=$3
+rm -rf "$work"; mkdir -p "$work"
+fail() { echo "FAIL: $*"; exit 1; }
+
+# A missing scene file: exit 2, the message names the file.
+"$crumble" check "$work/nosuch.toml" > "$work/out" 2>&1; code=$?
+[ $code -eq 2 ] || fail "missing file gave exit $code"
+grep -q "nosuch.toml" "$work/out" || fail "missing file message does not name it"
+
+# A bad --set value: exit 2, the message names --set and the key.
+"$crumble" check "$src/scenes/two_ball_impact.toml" --set run.dt=-1 > "$work/out" 2>&1; code=$?
+[ $code -eq 2 ] || fail "bad --set gave exit $code"
+grep -q "run.dt" "$work/out" || fail "bad --set message does not name the key"
+
+# check on the paper scene prints its counts: 28,662 balls (562 x 51).
+"$crumble" check "$src/scenes/paper_triaxial.toml" > "$work/out" 2>&1 || fail "check paper_triaxial failed"
+grep -q "^balls *28662" "$work/out" || fail "paper scene does not have 28662 balls"
+
+# The shared free scene runs and writes every file.
+"$crumble" run "$src/scenes/two_ball_impact.toml" --out "$work/impact" > "$work/out" 2>&1 || fail "two_ball_impact run failed"
+for f in history.csv summary.json final.csv breaks.csv psd.csv; do
+  [ -s "$work/impact/$f" ] || fail "run did not write $f"
+done
+[ "$(wc -l < "$work/impact/final.csv")" -eq 3 ] || fail "final.csv should have a header and 2 balls"
+
+# SIGTERM part-way: exit 130, summary says interrupted, every history row complete (26 fields).
+"$crumble" run "$src/scenes/small_triaxial.toml" --out "$work/sig" > "$work/sig.log" 2>&1 &
+pid=$!
+sleep 3
+kill -TERM $pid
+wait $pid; code=$?
+[ $code -eq 130 ] || fail "SIGTERM gave exit $code"
+grep -q '"status": "interrupted' "$work/sig/summary.json" || fail "summary does not say interrupted"
+awk -F, 'NR > 1 && NF != 26 { bad = 1 } END { exit bad }' "$work/sig/history.csv" || fail "incomplete history row"
+echo "cli: all checks passed"
