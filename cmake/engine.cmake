@@ -15,12 +15,10 @@ endif()
 if(CRUMBLE_TESTS)
   crumble_test(test_analytic SOURCES validation/test_analytic.cpp
                LIBS crumble_engine crumble_io)
-  target_include_directories(test_analytic PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 endif()
 
 if(CRUMBLE_TESTS)
   crumble_test(test_determinism SOURCES tests/golden/test_determinism.cpp LIBS crumble_engine)
-  target_include_directories(test_determinism PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 endif()
 
 # Benchmark (not a ctest test): ns per ball-step on a dense pressed pack.

@@ -56,6 +56,22 @@ inline LinearLawResult linear_contact_law(const LinearContactParams& p, double U
   return out;
 }
 
+// The stored state's update shared by ball-ball and ball-wall contacts: carry Fs onto the new
+// plane (tilt, then the mean spin `twist` about n), apply the law to the sliding part of the
+// relative contact-point velocity V over dt. Returns the force on j (or on the ball).
+inline Vec3 update_contact(const LinearContactParams& p, ContactState& s, const Vec3& n,
+                           double Un, const Vec3& V, double twist, double dt, double& slip) {
+  const Vec3 dUs = (V - V.dot(n) * n) * dt;
+  const Vec3 Fs_rot = s.active ? rotate_onto_plane(s.Fs, s.n, n, twist) : Vec3::Zero();
+  const LinearLawResult law = linear_contact_law(p, Un, dUs, Fs_rot);
+  s.Fs = law.Fs;
+  s.n = n;
+  s.Fn = law.Fn;
+  s.active = true;
+  slip = law.slip;
+  return law.Fn * n + law.Fs;
+}
+
 struct PairForces {
   Vec3 Fi, Fj;  // N
   Vec3 Ti, Tj;  // N m, about each ball's own centre
@@ -73,16 +89,9 @@ inline PairForces contact_linear_step(const LinearContactParams& p, ContactState
   const double Un = k.Ri + k.Rj - dist;
   const Vec3 xc = k.xi + (k.Ri - 0.5 * Un) * n;
   const Vec3 V = (k.vj + k.wj.cross(xc - k.xj)) - (k.vi + k.wi.cross(xc - k.xi));
-  const Vec3 dUs = (V - V.dot(n) * n) * dt;
-  const Vec3 Fs_rot = s.active ? rotate_onto_plane(s.Fs, s.n, n, 0.5 * (k.wi + k.wj).dot(n) * dt)
-                               : Vec3::Zero();
-  const LinearLawResult law = linear_contact_law(p, Un, dUs, Fs_rot);
-  s.Fs = law.Fs;
-  s.n = n;
-  s.Fn = law.Fn;
-  s.active = true;
-  const Vec3 F = law.Fn * n + law.Fs;
-  return {-F, F, (xc - k.xi).cross(-F), (xc - k.xj).cross(F), law.slip};
+  double slip;
+  const Vec3 F = update_contact(p, s, n, Un, V, 0.5 * (k.wi + k.wj).dot(n) * dt, dt, slip);
+  return {-F, F, (xc - k.xi).cross(-F), (xc - k.xj).cross(F), slip};
 }
 
 struct WallForce {
@@ -98,16 +107,9 @@ inline WallForce contact_wall_step(const LinearContactParams& p, ContactState& s
                                    const Vec3& w, double R, const Vec3& v_wall, double dt) {
   const Vec3 arm = -(R - 0.5 * Un) * n;  // from the ball centre to the contact point
   const Vec3 V = (v + w.cross(arm)) - v_wall;
-  const Vec3 dUs = (V - V.dot(n) * n) * dt;
-  const Vec3 Fs_rot = s.active ? rotate_onto_plane(s.Fs, s.n, n, 0.5 * w.dot(n) * dt)
-                               : Vec3::Zero();
-  const LinearLawResult law = linear_contact_law(p, Un, dUs, Fs_rot);
-  s.Fs = law.Fs;
-  s.n = n;
-  s.Fn = law.Fn;
-  s.active = true;
-  const Vec3 F = law.Fn * n + law.Fs;
-  return {F, arm.cross(F), law.slip};
+  double slip;
+  const Vec3 F = update_contact(p, s, n, Un, V, 0.5 * w.dot(n) * dt, dt, slip);
+  return {F, arm.cross(F), slip};
 }
 
 // Stored elastic energy of a contact (SPEC 7 E_strain term), J.

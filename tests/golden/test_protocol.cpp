@@ -9,6 +9,7 @@
 #include "engine/scene_build.hpp"
 #include "protocol/stages.hpp"
 #include "protocol/wall_servo.hpp"
+#include "support/scene_builders.hpp"
 
 using namespace crumble;
 
@@ -17,22 +18,7 @@ namespace {
 // 12 agglomerates at the paper's number density (edge 30 mm x (12/562)^(1/3) = 8.33 mm), the
 // paper's materials, compressed to 1 MPa so that bonds break early in shearing.
 SceneSpec small_specimen(bool breakable) {
-  SceneSpec s;
-  s.path = "<small specimen>";
-  s.run.seed = 3;
-  s.materials.push_back({"ball", 2600.0, 4e6, 4e6, 0.5});
-  BondMaterialSpec pb{"pb", 4e12, 4e12, 1e8, 1e8, 0.5, breakable};
-  s.bond_materials.push_back(pb);
-  SpecimenSpec sp;
-  sp.box = {8.33e-3, 8.33e-3, 8.33e-3};
-  sp.agglomerates = 12;
-  sp.void_ratio = 0.429;
-  sp.psd.diameter = {2.8e-3, 5.0e-3};
-  sp.psd.passing = {0.0, 1.0};
-  sp.ball_material = 0;
-  sp.bond_material = 0;
-  s.specimen = sp;
-  s.box_walls = BoxWallsSpec{4e6, 4e6, 0.0};
+  SceneSpec s = test::small_specimen_spec(12, 8.33e-3, breakable, 3);
   StageSpec iso;
   iso.name = "isotropic";
   iso.kind = StageKind::isotropic;
@@ -174,4 +160,20 @@ TEST(Protocol, StageFrictionChangesStrength) {
   };
   std::printf("q near 2%% axial strain: mu 0.2 -> %.4g Pa, mu 0.8 -> %.4g Pa\n", mean_q(lo), mean_q(hi));
   EXPECT_GT(mean_q(hi), mean_q(lo));
+}
+
+// An isotropic stage that cannot reach its criteria fails loudly and says how far it got.
+TEST(Protocol, IsotropicStageFailsWithProgressReport) {
+  SceneSpec spec = small_specimen(true);
+  spec.stages[0].max_steps = 500;
+  Simulation sim = build_simulation(spec);
+  try {
+    run_stages(sim, spec, {});
+    FAIL() << "the stage should not reach equilibrium in 500 steps";
+  } catch (const StageFailure& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("did not reach equilibrium within max_steps = 500"), std::string::npos) << what;
+    EXPECT_NE(what.find("unbalanced ratio"), std::string::npos) << what;
+    EXPECT_NE(what.find("raise max_steps"), std::string::npos) << what;
+  }
 }

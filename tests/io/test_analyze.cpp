@@ -8,24 +8,12 @@
 #include "io/scene_frames.hpp"
 #include "io/vtk_read.hpp"
 #include "protocol/measure.hpp"
+#include "support/scene_builders.hpp"
 
 using namespace crumble;
 
 TEST(Analyze, FrameGivesTheInRunFragments) {
-  SceneSpec spec;
-  spec.path = "<analyze>";
-  spec.materials.push_back({"ball", 2600.0, 4e6, 4e6, 0.5});
-  spec.bond_materials.push_back({"pb", 4e12, 4e12, 1e8, 1e8, 0.5, true});
-  SpecimenSpec sp;
-  sp.box = {8.33e-3, 8.33e-3, 8.33e-3};
-  sp.agglomerates = 12;
-  sp.void_ratio = 0.429;
-  sp.psd.diameter = {2.8e-3, 5.0e-3};
-  sp.psd.passing = {0.0, 1.0};
-  sp.ball_material = 0;
-  sp.bond_material = 0;
-  spec.specimen = sp;
-  spec.box_walls = BoxWallsSpec{4e6, 4e6, 0.0};
+  const SceneSpec spec = test::small_specimen_spec(12, 8.33e-3, true);
   Simulation sim = build_simulation(spec);
   // Break every seventh bond so that agglomerates split into several fragments.
   for (std::size_t b = 0; b < sim.scene.bonds.size(); b += 7) sim.scene.bonds[b].state.intact = false;

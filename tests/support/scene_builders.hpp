@@ -68,4 +68,25 @@ inline SceneSpec gas_in_box(int n, double r, double v_max, double friction, doub
   return s;
 }
 
+// A specimen of n agglomerates at the paper's number density (edge 30 mm x (n/562)^(1/3)) with
+// the paper's materials (SPEC 4, Table 1) and frictionless box walls; no stages.
+inline SceneSpec small_specimen_spec(int n, double edge, bool breakable, std::uint64_t seed = 1) {
+  SceneSpec s;
+  s.path = "<small specimen>";
+  s.run.seed = seed;
+  s.materials.push_back({"ball", 2600.0, 4e6, 4e6, 0.5});
+  s.bond_materials.push_back({"pb", 4e12, 4e12, 1e8, 1e8, 0.5, breakable});
+  SpecimenSpec sp;
+  sp.box = {edge, edge, edge};
+  sp.agglomerates = n;
+  sp.void_ratio = 0.429;
+  sp.psd.diameter = {2.8e-3, 5.0e-3};
+  sp.psd.passing = {0.0, 1.0};
+  sp.ball_material = 0;
+  sp.bond_material = 0;
+  s.specimen = sp;
+  s.box_walls = BoxWallsSpec{4e6, 4e6, 0.0};
+  return s;
+}
+
 }  // namespace crumble::test
