@@ -34,3 +34,8 @@ if(CRUMBLE_TESTS)
   crumble_test(test_golden SOURCES tests/golden/test_golden.cpp LIBS crumble_engine crumble_io Threads::Threads)
   set_tests_properties(test_golden PROPERTIES TIMEOUT 3000)
 endif()
+
+# Stability stress test (not a ctest test): dt / dt_crit from 0.5 to 2.
+add_executable(stability validation/bench/stability.cpp)
+target_link_libraries(stability PRIVATE crumble_engine)
+target_include_directories(stability PRIVATE ${PROJECT_SOURCE_DIR}/tests)

@@ -241,6 +241,13 @@ void advance(Simulation& sim) {
       s.w[a] = w_new;
     }
     s.x[a] += dt * s.v[a];
+    // A ball that moves more than its radius in one step has left the regime the contact
+    // detection and the time step assume: the run is unstable (or the scene is wrong).
+    if (!(dt * dt * s.v[a].squaredNorm() <= s.r[a] * s.r[a]))
+      throw std::runtime_error(
+          "unstable: ball " + std::to_string(a) + " moved more than its radius in one step (" +
+          std::to_string(dt * s.v[a].norm()) + " m) at step " + std::to_string(s.step) +
+          "; lower run.dt_safety (or run.dt), or check stiffnesses, masses and initial overlaps");
   }
   for (Wall& W : s.walls) {
     E.boundary += 0.5 * (W.force_prev + W.force).dot(dt * W.velocity_prev);
