@@ -1,7 +1,9 @@
-# io: the edges to files. scene_toml reads and validates scene files into a SceneSpec (SPEC 8).
-add_library(crumble_io STATIC src/io/scene_toml.cpp)
+# io: the edges to files. scene_toml reads and validates scene files into a SceneSpec (SPEC 8),
+# through toml_access (typed table access) and csv_import ([import] of packings, issue 7).
+add_library(crumble_io STATIC src/io/toml_access.cpp src/io/scene_toml.cpp src/io/csv_import.cpp)
 target_link_libraries(crumble_io PUBLIC crumble_core PRIVATE tomlplusplus::tomlplusplus)
 
 if(CRUMBLE_TESTS)
   crumble_test(test_scene_toml SOURCES tests/io/test_scene_toml.cpp LIBS crumble_io)
+  crumble_test(test_import SOURCES tests/io/test_import.cpp LIBS crumble_io)
 endif()

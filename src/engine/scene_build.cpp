@@ -89,7 +89,7 @@ Simulation build_simulation(const SceneSpec& spec, BuildReport* report) {
   } else {
     for (const BallSpec& b : spec.balls) {
       const MaterialSpec& m = spec.materials[std::size_t(b.material)];
-      add_ball(s, m, vec(b.position), b.radius, -1, s.density_scaling);
+      add_ball(s, m, vec(b.position), b.radius, b.agglomerate, s.density_scaling);
       const std::size_t a = s.size() - 1;
       s.v[a] = vec(b.velocity);
       s.w[a] = vec(b.angular_velocity);

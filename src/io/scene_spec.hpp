@@ -52,7 +52,8 @@ struct BallSpec {
   Fixity fixed = Fixity::none;
   Array3 force{};   // N, constant applied force (external work, booked with E_body)
   Array3 moment{};  // N m, constant applied moment
-  int line = 0;     // source line, for later messages
+  int agglomerate = -1;  // original agglomerate id ([import] column agg), -1: none
+  int line = 0;     // source line (of the CSV file for imported balls), for later messages
 };
 
 struct BondSpec {
@@ -93,11 +94,13 @@ struct BoxWallsSpec {  // the six walls of [walls], used with [specimen]
   double kn = 0.0, ks = 0.0, friction = 0.0;
 };
 
-struct ImportSpec {  // [import] (issue 7): packings from other codes
+// [import] (issue 7): packings from other codes. The reader loads the files into
+// SceneSpec::balls and SceneSpec::bonds (csv_import.hpp), so nothing downstream differs.
+struct ImportSpec {
   std::string balls;  // path of balls.csv, resolved against the scene file's folder
-  std::string bonds;  // path of bonds.csv, may be empty
-  int material = -1;
-  int bond_material = -1;
+  std::string bonds;  // path of bonds.csv, resolved the same way; empty: no bonds
+  int material = -1;       // index into materials, of every imported ball
+  int bond_material = -1;  // index into bond_materials, of every imported bond; -1 without bonds
 };
 
 enum class StageKind { free, isotropic, triaxial };

@@ -4,6 +4,8 @@
 // message reads "FILE:LINE: key 'table.key': <problem>; allowed: <what is allowed>".
 // Entries of arrays of tables are named by their `name` where they have one
 // ('stage.shear.friction'), otherwise by their 0-based index ('ball[3].radius').
+// [import] loads its CSV files here too (csv_import.hpp): their errors read
+// "CSVFILE:LINE: column N 'NAME': <problem>; allowed: ...".
 #pragma once
 #include <stdexcept>
 #include <string>
@@ -25,7 +27,8 @@ struct SceneError : std::runtime_error {
 // a check.
 SceneSpec read_scene(const std::string& path, const std::vector<std::string>& overrides = {});
 
-// Same, from the text of a scene; `path` is only used in messages and stored in SceneSpec::path.
+// Same, from the text of a scene; `path` is used in messages, stored in SceneSpec::path, and
+// its folder is the one [import] paths are relative to.
 SceneSpec read_scene_text(const std::string& text, const std::string& path,
                           const std::vector<std::string>& overrides = {});
 

@@ -394,8 +394,8 @@ TEST(SceneToml, Psd) {
 
 TEST(SceneToml, NotYetSupportedAndOutput) {
   Lines l = ball_scene();
-  l.insert(l.end(), {"[import]", "balls = \"balls.csv\""});
-  expect_error(l, at(int(l.size()) - 1), "import", {"not yet supported"});
+  l.insert(l.end(), {"[import]", "balls = \"balls.csv\""});  // [import] replaces [[ball]] (issue 7)
+  expect_error(l, at(int(l.size()) - 1), "import", {"given together with [[ball]] entries"});
   l = ball_scene();
   l.insert(l.end(), {"[output]", "checkpoint_every = 1000"});
   expect_error(l, at(int(l.size())), "output.checkpoint_every", {"not yet supported"});

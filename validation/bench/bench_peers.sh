@@ -1,0 +1,109 @@
+#!/bin/bash
+# Side-by-side speed of crumble and the peer DEM codes (YADE, LAMMPS, LIGGGHTS) on their common
+# scene (/work/shared/peers/README.md; issue 7): ns per ball-step = stepping wall time /
+# (steps x balls), setup excluded, median of RUNS runs, one process at a time, one thread each.
+#   validation/bench/bench_peers.sh            (from the repository root)
+# Environment: CRUMBLE (default build/bin/crumble), SCENE_DIR (default /tmp/crumble_peer_scene,
+# made by peer_scene/make.sh when it has no scene.toml), STEPS (2000), RUNS (3), PEERS (1; 0
+# times crumble only), WORK (scratch folder for outputs and logs, default SCENE_DIR/bench).
+# crumble's time is the stage "seconds" of summary.json (stepping only); YADE's is its
+# ns_per_particle_step (after 50 untimed warm-up steps); LAMMPS's and LIGGGHTS's the "Loop time".
+# Peers are skipped when not installed; install them with
+#   apt-get install -y --no-install-recommends yade lammps liggghts python3-numpy
+# (never without --no-install-recommends: apt would then remove libvtk9-dev).
+set -euo pipefail
+repo=$(cd "$(dirname "$0")/../.." && pwd)
+crumble=${CRUMBLE:-$repo/build/bin/crumble}
+scene=${SCENE_DIR:-/tmp/crumble_peer_scene}
+steps=${STEPS:-2000}
+runs=${RUNS:-3}
+peers=${PEERS:-1}
+work=${WORK:-$scene/bench}
+py=/usr/bin/python3
+peerdir=/work/shared/peers
+export OMP_NUM_THREADS=1
+
+[ -x "$crumble" ] || { echo "no crumble binary at $crumble (set CRUMBLE)" >&2; exit 1; }
+[ -f "$scene/scene.toml" ] || "$repo/validation/bench/peer_scene/make.sh" "$scene" 562 "$steps" >&2
+mkdir -p "$work"
+balls=$(($(wc -l < "$scene/balls.csv") - 1))
+
+median() { $py -c 'import statistics, sys; print("%.0f" % statistics.median(map(float, sys.argv[1:])))' "$@"; }
+ns_of() { $py -c "print('%.1f' % ($1 / ($steps * $balls) * 1e9))"; }  # seconds -> ns per ball-step
+
+# crumble: stage seconds of summary.json.
+run_crumble() {  # scene_file label
+  local vals=() k s
+  for k in $(seq "$runs"); do
+    "$crumble" run "$1" --out "$work/crumble_$2_$k" --set "stage.press.steps=$steps" > "$work/crumble_$2_$k.log" 2>&1
+    s=$($py -c 'import json, sys; print(json.load(open(sys.argv[1]))["stages"][0]["seconds"])' \
+        "$work/crumble_$2_$k/summary.json")
+    vals+=("$(ns_of "$s")")
+  done
+  echo "${vals[*]}"
+}
+
+# LAMMPS and LIGGGHTS: "Loop time of T on 1 procs for N steps with M atoms".
+loop_ns() {  # log file
+  local t
+  t=$(awk '/^Loop time of/ {print $4}' "$1" | tail -1)
+  [ -n "$t" ] || { echo "no Loop time in $1" >&2; exit 1; }
+  ns_of "$t"
+}
+
+declare -A res
+report_row() {  # key "code and model" ref_key
+  local med
+  med=$(median ${res[$1]})
+  local ratio=""
+  [ -n "$3" ] && ratio=$($py -c "print('%.2f' % ($med / $(median ${res[$3]})))")
+  printf '| %s | %s | %s | %s |\n' "$2" "${res[$1]// /, }" "$med" "${ratio:-1}"
+}
+
+echo "scene $scene: $balls balls, $(($(wc -l < "$scene/bonds.csv") - 1)) bonds; $steps steps, $runs runs each" >&2
+res[cb]=$(run_crumble "$scene/scene.toml" bonded)
+res[cu]=$(run_crumble "$scene/scene_unbonded.toml" unbonded)
+
+have_peer() { [ "$peers" = 1 ] && command -v "$1" > /dev/null; }
+if have_peer yade; then
+  vals=()
+  for k in $(seq "$runs"); do
+    yade -j1 -n -x "$peerdir/yade/agglo_triax.py" "$scene" --steps "$steps" --warm 50 > "$work/yade_$k.log" 2>&1
+    vals+=("$($py -c 'import json, sys
+for l in open(sys.argv[1]):
+    if l.startswith("YADE-AGG-T: "): print("%.1f" % json.loads(l[12:])["ns_per_particle_step"])' "$work/yade_$k.log")")
+  done
+  res[yade]="${vals[*]}"
+fi
+if have_peer lmp; then
+  [ -f "$scene/scene.data" ] || $py "$peerdir/lammps/csv2lammps.py" "$scene" "$scene/scene" > "$work/csv2lammps.log"
+  for mode in yes no; do
+    vals=()
+    for k in $(seq "$runs"); do
+      (cd "$work" && lmp -in "$peerdir/lammps/in.agglom" -var scene "$scene/scene" -var nsteps "$steps" \
+         -var vtop 0.05 -var bonds "$mode" -log "lammps_${mode}_$k.log" -screen none)
+      vals+=("$(loop_ns "$work/lammps_${mode}_$k.log")")
+    done
+    res[lmp_$mode]="${vals[*]}"
+  done
+fi
+if have_peer liggghts; then
+  [ -f "$scene/scene.lig.data" ] || $py "$peerdir/lammps/csv2liggghts.py" "$scene" "$scene/scene" > "$work/csv2liggghts.log"
+  vals=()
+  for k in $(seq "$runs"); do
+    (cd "$work" && liggghts -in "$peerdir/lammps/in.agglom.liggghts" -var scene "$scene/scene" -var nsteps "$steps" \
+       -var vtop 0.05 -log "liggghts_$k.log" -screen "liggghts_$k.screen")
+    vals+=("$(loop_ns "$work/liggghts_$k.log")")
+  done
+  res[lig]="${vals[*]}"
+fi
+
+echo "| code and model | ns per ball-step, each run | median | peer / crumble (same case) |"
+echo "|---|---|---|---|"
+report_row cb "crumble, parallel bonds, energy ledger on" ""
+[ -n "${res[yade]:-}" ] && report_row yade "YADE, CohFrictMat bonds with moments, energy on" cb
+[ -n "${res[lmp_yes]:-}" ] && report_row lmp_yes "LAMMPS, harmonic bonds + bond/break" cb
+report_row cu "crumble, unbonded, energy ledger on" ""
+[ -n "${res[lmp_no]:-}" ] && report_row lmp_no "LAMMPS, gran/hooke/history, unbonded" cu
+[ -n "${res[lig]:-}" ] && report_row lig "LIGGGHTS, hooke/history, unbonded" cu
+exit 0
