@@ -5,6 +5,13 @@ if(CRUMBLE_VTK)
   target_link_libraries(crumble_frames PUBLIC crumble_engine crumble_vtk)
 endif()
 add_executable(crumble src/cli/main.cpp)
+# The commit the binary was configured from, recorded in summary.json.
+execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} describe --always --dirty
+                OUTPUT_VARIABLE CRUMBLE_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT CRUMBLE_COMMIT)
+  set(CRUMBLE_COMMIT "unknown")
+endif()
+target_compile_definitions(crumble PRIVATE CRUMBLE_COMMIT="${CRUMBLE_COMMIT}")
 target_link_libraries(crumble PRIVATE crumble_engine crumble_io CLI11::CLI11)
 if(CRUMBLE_VTK)
   target_link_libraries(crumble PRIVATE crumble_frames)

@@ -109,6 +109,7 @@ std::string summary_json(const SceneSpec& spec, const std::string& hash, const S
   std::ostringstream j;
   j.precision(17);
   j << "{\n  \"scene\": \"" << spec.path << "\",\n  \"scene_hash\": \"" << hash << "\",\n";
+  j << "  \"crumble_commit\": \"" << CRUMBLE_COMMIT << "\",\n";
   j << "  \"status\": \"" << status << "\",\n  \"seed\": " << spec.run.seed << ",\n";
   j << "  \"dt\": " << s.dt << ",\n  \"steps\": " << s.step << ",\n  \"time\": " << s.time << ",\n";
   j << "  \"balls\": " << s.size() << ",\n  \"bonds\": " << s.bonds.size()
