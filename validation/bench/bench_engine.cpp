@@ -1,6 +1,6 @@
 // Benchmark (not a test): ns per ball-step of the whole engine step (neighbours, contacts,
 // bonds, walls, integration, ledger) on a dense pack of frictional balls pressed by walls.
-//   bench_engine [n_per_edge=31] [steps=1000] [repeats=5]
+//   bench_engine [n_per_edge=31] [steps=1000] [repeats=5] [press=0.01]
 // 31^3 = 29,791 balls of radius 0.4-0.5 mm on a touching cubic lattice, friction 0.5, damping
 // 0.7, the six walls closing at 0.05 m/s each; prints every repeat and the median.
 #include <algorithm>
@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   const int n = argc > 1 ? std::atoi(argv[1]) : 31;
   const int steps = argc > 2 ? std::atoi(argv[2]) : 1000;
   const int repeats = argc > 3 ? std::atoi(argv[3]) : 5;
+  const double press_fraction = argc > 4 ? std::atof(argv[4]) : 0.01;  // of the box edge
   SceneSpec spec;
   spec.path = "<dense pack>";
   spec.run.dt_safety = 0.8;
@@ -47,8 +48,8 @@ int main(int argc, char** argv) {
     spec.walls.push_back(w);
   }
   Simulation sim = build_simulation(spec);
-  // Press until the pack is dense: the walls move in by 4% of the box.
-  const int press = int(0.04 * L / 0.05 / sim.scene.dt);
+  // Press until the pack is dense: each wall moves in by press_fraction of the box.
+  const int press = int(press_fraction * L / 0.05 / sim.scene.dt);
   for (int s = 0; s < press; ++s) step(sim);
   std::size_t active = 0;
   for (const Pair& p : sim.scene.pairs) active += p.state.active;
