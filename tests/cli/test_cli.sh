@@ -17,6 +17,12 @@ grep -q "nosuch.toml" "$work/out" || fail "missing file message does not name it
 [ $code -eq 2 ] || fail "bad --set gave exit $code"
 grep -q "run.dt" "$work/out" || fail "bad --set message does not name the key"
 
+# An output folder that cannot be made (as root too: /proc takes no new folders): exit 2,
+# the message names the folder, nothing is run.
+"$crumble" run "$src/scenes/two_ball_impact.toml" --out /proc/crumble-cannot > "$work/out" 2>&1; code=$?
+[ $code -eq 2 ] || fail "unwritable output folder gave exit $code"
+grep -q "/proc/crumble-cannot" "$work/out" || fail "unwritable folder message does not name it"
+
 # check on the paper scene prints its counts: 28,662 balls (562 x 51).
 "$crumble" check "$src/scenes/paper_triaxial.toml" > "$work/out" 2>&1 || fail "check paper_triaxial failed"
 grep -q "^balls *28662" "$work/out" || fail "paper scene does not have 28662 balls"
