@@ -1,7 +1,7 @@
 // Benchmark (not a test): ns per ball-step of the whole engine step (neighbours, contacts,
 // bonds, walls, integration, ledger) on a dense pack of frictional balls pressed by walls.
 //   bench_engine [n_per_edge=31] [steps=1000] [repeats=5] [press=0.01]
-// 31^3 = 29,791 balls of radius 0.4-0.5 mm on a touching cubic lattice, friction 0.5, damping
+// 31^3 = 29,791 balls of radius 0.4-0.5 mm on a cubic lattice of spacing 0.9 mm, friction 0.5, damping
 // 0.7, the six walls closing at 0.05 m/s each; prints every repeat and the median.
 #include <algorithm>
 #include <chrono>
@@ -25,7 +25,9 @@ int main(int argc, char** argv) {
   spec.run.local_damping = 0.7;
   spec.materials.push_back({"ball", 2600.0, 4e6, 4e6, 0.5});
   std::mt19937_64 rng(1);
-  const double r_max = 5e-4, spacing = 2.0 * r_max, L = n * spacing;
+  // Lattice spacing 1.8 r_max with radii 0.8-1.0 r_max: about half the neighbours start in
+  // contact, so the pack is dense from the first step.
+  const double r_max = 5e-4, spacing = 1.8 * r_max, L = n * spacing;
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j)
       for (int k = 0; k < n; ++k) {
