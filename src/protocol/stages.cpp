@@ -24,7 +24,7 @@ void servo_walls(Scene& s, const StageSpec& st, const bool servo_axes[3]) {
     Wall& W = s.walls[std::size_t(k)];
     const double area = b.L[(axis + 1) % 3] * b.L[(axis + 2) % 3];
     // The servo's stiffness is that of one ball-wall contact (ball and wall in series), taken
-    // from the wall's own pairs; all balls share kn in the paper's specimen.
+    // from the first ball-wall pair: every ball and wall share kn in the paper's specimen.
     const double Kn = s.wall_pairs.empty() ? W.kn : s.wall_pairs.front().Kn;
     W.velocity = servo_speed(p, b.sigma_wall[k], area, Kn, W.contacts, s.dt) * W.normal;
   }
