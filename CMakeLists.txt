@@ -1,6 +1,6 @@
 # crumble: a deterministic serial DEM engine for crushable agglomerates.
 # Flags follow ../shared/TOOLCHAIN.md: -O2, no -march, -ffp-contract=off (bit-identical results
-# across machines), never -ffast-math. Every source and test is listed by name in cmake/*.cmake.
+# across machines), never fast-math. Every source and test is listed by name in cmake/*.cmake.
 cmake_minimum_required(VERSION 3.25)
 project(crumble VERSION 0.1 LANGUAGES CXX)
 
