@@ -19,6 +19,13 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(CRUMBLE_TESTS "Build the tests" ON)
 option(CRUMBLE_VTK "Build VTK frames and the renderer" ON)
+# AddressSanitizer + UndefinedBehaviorSanitizer build for the property and analytic tests
+# (.ci/run builds it in build-asan); any report fails the test.
+option(CRUMBLE_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(CRUMBLE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)

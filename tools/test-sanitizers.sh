@@ -1,0 +1,9 @@
+#!/bin/sh
+# The property, reader and analytic tests built with AddressSanitizer and
+# UndefinedBehaviorSanitizer (build-asan/); any report fails them. About 4 minutes on 2 cores.
+set -e
+tests="test_contact_linear test_bond_parallel test_fragments test_specimen test_analytic test_bond_cases test_scene_toml test_import test_determinism"
+cmake -S . -B build-asan -G Ninja -DCRUMBLE_VTK=OFF -DCRUMBLE_SANITIZE=ON > /dev/null
+cmake --build build-asan --target $tests
+regex=$(echo $tests | sed 's/ /|/g')
+ctest --test-dir build-asan --output-on-failure -j2 -R "^($regex)\$"
