@@ -51,6 +51,17 @@ std::string scene_hash(const std::string& path, const std::vector<std::string>& 
   return hex(h);
 }
 
+// A string as a JSON string literal (quotes, backslashes and control characters escaped).
+std::string json_string(const std::string& text) {
+  std::string out = "\"";
+  for (unsigned char c : text) {
+    if (c == '"' || c == '\\') { out += '\\'; out += char(c); }
+    else if (c < 0x20) { char buf[8]; std::snprintf(buf, sizeof buf, "\\u%04x", c); out += buf; }
+    else out += char(c);
+  }
+  return out + "\"";
+}
+
 const char* kind_name(StageKind k) {
   return k == StageKind::free ? "free" : k == StageKind::isotropic ? "isotropic" : "triaxial";
 }
@@ -108,9 +119,9 @@ std::string summary_json(const SceneSpec& spec, const std::string& hash, const S
   const Scene& s = sim.scene;
   std::ostringstream j;
   j.precision(17);
-  j << "{\n  \"scene\": \"" << spec.path << "\",\n  \"scene_hash\": \"" << hash << "\",\n";
+  j << "{\n  \"scene\": " << json_string(spec.path) << ",\n  \"scene_hash\": \"" << hash << "\",\n";
   j << "  \"crumble_commit\": \"" << CRUMBLE_COMMIT << "\",\n";
-  j << "  \"status\": \"" << status << "\",\n  \"seed\": " << spec.run.seed << ",\n";
+  j << "  \"status\": " << json_string(status) << ",\n  \"seed\": " << spec.run.seed << ",\n";
   j << "  \"dt\": " << s.dt << ",\n  \"steps\": " << s.step << ",\n  \"time\": " << s.time << ",\n";
   j << "  \"balls\": " << s.size() << ",\n  \"bonds\": " << s.bonds.size()
     << ",\n  \"bonds_intact\": " << count_intact(s) << ",\n  \"breaks\": " << sim.breaks.size()
@@ -118,7 +129,7 @@ std::string summary_json(const SceneSpec& spec, const std::string& hash, const S
   j << "  \"wall_seconds\": " << seconds << ",\n  \"stages\": [";
   for (std::size_t k = 0; k < stages.size(); ++k) {
     const StageResult& r = stages[k];
-    j << (k ? "," : "") << "\n    {\"name\": \"" << r.name << "\", \"friction\": " << r.friction << ", \"steps\": " << r.steps << ", \"dt\": " << r.dt
+    j << (k ? "," : "") << "\n    {\"name\": " << json_string(r.name) << ", \"friction\": " << r.friction << ", \"steps\": " << r.steps << ", \"dt\": " << r.dt
       << ", \"seconds\": " << r.seconds << ", \"bonds_intact_at_start\": " << r.bonds_intact_at_start
       << ", \"bonds_broken\": " << r.bonds_broken << ", \"bonds_overstressed_at_end\": " << r.bonds_overstressed << ", \"final\": {\"axial_strain\": " << r.last.axial_strain
       << ", \"volumetric_strain\": " << r.last.volumetric_strain << ", \"q\": " << r.last.q << ", \"p\": " << r.last.p
