@@ -163,7 +163,7 @@ int cmd_run(const std::string& path, std::string out_dir, const std::vector<std:
   RunHooks hooks;
   hooks.row = [&](const Simulation& s, const Row& r) {
     out.history_row(r);
-    out.new_breaks(const_cast<Simulation&>(s));
+    out.new_breaks(s);
   };
   hooks.psd = [&](const Simulation&, double strain, const Fragments& f) { out.psd_snapshot(strain, f); };
 #ifdef CRUMBLE_HAVE_VTK

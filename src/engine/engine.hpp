@@ -33,7 +33,6 @@ struct Simulation {
   EnergyLedger ledger;
   VerletState verlet;
   std::vector<BreakRecord> breaks;  // every break since the run began
-  std::int64_t breaks_written = 0;  // how many of them the output has flushed
   bool restart_ledger = false;      // set by a stage: restart the ledger at the end of this step
 };
 

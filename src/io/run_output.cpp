@@ -71,9 +71,9 @@ void RunOutput::history_row(const Row& r) {
   check(history_, "history.csv");
 }
 
-void RunOutput::new_breaks(Simulation& sim) {
-  for (; sim.breaks_written < std::int64_t(sim.breaks.size()); ++sim.breaks_written) {
-    const BreakRecord& b = sim.breaks[std::size_t(sim.breaks_written)];
+void RunOutput::new_breaks(const Simulation& sim) {
+  for (; breaks_written_ < sim.breaks.size(); ++breaks_written_) {
+    const BreakRecord& b = sim.breaks[breaks_written_];
     std::fprintf(breaks_, "%lld,%.17g,%d,%d,%d,%s,%.17g,%.17g,%.17g,%.17g\n", (long long)b.step,
                  b.time, b.bond, b.i, b.j, b.mode == BreakMode::tensile ? "tensile" : "shear",
                  b.position.x(), b.position.y(), b.position.z(), b.energy);

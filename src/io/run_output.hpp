@@ -19,7 +19,7 @@ class RunOutput {
   RunOutput& operator=(const RunOutput&) = delete;
 
   void history_row(const Row& row);
-  void new_breaks(Simulation& sim);  // appends the breaks not yet written
+  void new_breaks(const Simulation& sim);  // appends the breaks not yet written
   void psd_snapshot(double strain, const Fragments& f);
   void final_state(const Scene& s, const Fragments& f) const;
   void summary(const std::string& json) const;
@@ -30,6 +30,7 @@ class RunOutput {
   std::FILE* history_ = nullptr;
   std::FILE* breaks_ = nullptr;
   std::ofstream psd_;
+  std::size_t breaks_written_ = 0;  // how many of the run's breaks breaks.csv holds
   void check(std::FILE* f, const char* what) const;
   void check_psd();
 };

@@ -63,7 +63,6 @@ void FrameSeries::write(const Scene& s, const Fragments& f) {
     const std::string walls = walls_path_for(name);
     walls_pvd_.add(s.time, walls);
   }
-  ++count_;
 }
 
 }  // namespace crumble

@@ -14,12 +14,10 @@ class FrameSeries {
   explicit FrameSeries(const std::string& dir);  // creates dir/frames
   // Writes one frame of the scene as it is now, with its fragments.
   void write(const Scene& s, const Fragments& f);
-  int frames() const { return count_; }
 
  private:
   std::string dir_;
   PvdWriter balls_pvd_, walls_pvd_;
-  int count_ = 0;
 };
 
 }  // namespace crumble

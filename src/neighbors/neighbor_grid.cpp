@@ -10,7 +10,6 @@ void NeighborGrid::find_pairs(const std::vector<Vec3>& x, const std::vector<doub
                               double skin, std::vector<std::pair<Index, Index>>& out) {
   out.clear();
   const std::size_t N = x.size();
-  stats = {};
   if (N < 2) return;
 
   // Domain and cell edge: the median box edge (2 r + skin), so typical balls touch <= 8 cells.
@@ -34,8 +33,6 @@ void NeighborGrid::find_pairs(const std::vector<Vec3>& x, const std::vector<doub
     nc = count(cell);
   }
   const std::size_t cells = std::size_t(nc[0] * nc[1] * nc[2]);
-  stats.cell = cell;
-  stats.cells = cells;
 
   // Cell ranges of each ball, packed as (ix, iy, iz) low and high corners.
   ball_lo.resize(3 * N);
@@ -61,8 +58,7 @@ void NeighborGrid::find_pairs(const std::vector<Vec3>& x, const std::vector<doub
   };
   for (std::size_t a = 0; a < N; ++a) for_each_cell(a, [&](std::size_t c) { ++cell_start[c + 1]; });
   for (std::size_t c = 0; c < cells; ++c) cell_start[c + 1] += cell_start[c];
-  stats.insertions = std::size_t(cell_start[cells]);
-  cell_items.resize(stats.insertions);
+  cell_items.resize(std::size_t(cell_start[cells]));
   {
     std::vector<std::int32_t> fill(cell_start.begin(), cell_start.end() - 1);
     for (std::size_t a = 0; a < N; ++a)
@@ -83,7 +79,6 @@ void NeighborGrid::find_pairs(const std::vector<Vec3>& x, const std::vector<doub
                 std::max(ball_lo[3 * a + 1], ball_lo[3 * b + 1]) != iy ||
                 std::max(ball_lo[3 * a + 2], ball_lo[3 * b + 2]) != iz)
               continue;
-            ++stats.tested;
             const double reach = r[std::size_t(a)] + r[std::size_t(b)] + skin;
             if ((x[std::size_t(b)] - x[std::size_t(a)]).squaredNorm() < reach * reach)
               out.emplace_back(a, b);  // a < b: items are in index order

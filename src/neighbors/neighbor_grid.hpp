@@ -13,18 +13,10 @@
 
 namespace crumble {
 
-struct NeighborGridStats {
-  double cell = 0.0;          // m, cell edge
-  std::size_t cells = 0;      // number of cells
-  std::size_t insertions = 0; // ball-cell insertions
-  std::size_t tested = 0;     // pairs whose distance was computed
-};
-
 // Appends to `out` every pair (i, j), i < j, with |x_i - x_j| < r_i + r_j + skin, sorted by
 // (i, j). `out` is cleared first. Scratch vectors are kept in `grid` to avoid reallocation.
 struct NeighborGrid {
   std::vector<std::int32_t> cell_start, cell_items, ball_lo, ball_hi;
-  NeighborGridStats stats;
   void find_pairs(const std::vector<Vec3>& x, const std::vector<double>& r, double skin,
                   std::vector<std::pair<Index, Index>>& out);
 };
