@@ -26,3 +26,9 @@ if(CRUMBLE_TESTS)
   add_test(NAME cli COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/test_cli.sh ${PROJECT_SOURCE_DIR}
            $<TARGET_FILE:crumble> ${CMAKE_BINARY_DIR}/cli-test)
 endif()
+
+if(CRUMBLE_TESTS)
+  add_test(NAME resume COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/test_resume.sh ${PROJECT_SOURCE_DIR}
+           $<TARGET_FILE:crumble> ${CMAKE_BINARY_DIR}/resume-test)
+  set_tests_properties(resume PROPERTIES TIMEOUT 1200)
+endif()

@@ -5,7 +5,8 @@ add_library(crumble_engine STATIC
   src/engine/scene_build.cpp
   src/protocol/measure.cpp
   src/protocol/stages.cpp
-  src/io/run_output.cpp)
+  src/io/run_output.cpp
+  src/io/checkpoint.cpp)
 target_link_libraries(crumble_engine PUBLIC crumble_core crumble_bond crumble_breakage crumble_specimen)
 
 if(CRUMBLE_TESTS)
@@ -39,3 +40,7 @@ endif()
 add_executable(stability validation/bench/stability.cpp)
 target_link_libraries(stability PRIVATE crumble_engine)
 target_include_directories(stability PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+
+if(CRUMBLE_TESTS)
+  crumble_test(test_checkpoint SOURCES tests/io/test_checkpoint.cpp LIBS crumble_engine)
+endif()

@@ -1,5 +1,5 @@
 // crumble: the command line (SPEC 8).
-//   crumble run SCENE.toml [--out DIR] [--set KEY=VALUE ...]
+//   crumble run SCENE.toml [--out DIR] [--set KEY=VALUE ...] [--resume DIR]
 //   crumble check SCENE.toml [--set KEY=VALUE ...]
 //   crumble analyze FRAME.vtp [--density RHO]
 #include <unistd.h>
@@ -16,6 +16,7 @@
 
 #include "breakage/psd.hpp"
 #include "engine/scene_build.hpp"
+#include "io/checkpoint.hpp"
 #include "io/run_output.hpp"
 #include "io/scene_toml.hpp"
 #ifdef CRUMBLE_HAVE_VTK
@@ -115,13 +116,14 @@ void print_progress(const Progress& p) {
 
 std::string summary_json(const SceneSpec& spec, const std::string& hash, const Simulation& sim,
                          const std::vector<StageResult>& stages, double seconds,
-                         const std::string& status) {
+                         const std::string& status, std::int64_t resumed_from) {
   const Scene& s = sim.scene;
   std::ostringstream j;
   j.precision(17);
   j << "{\n  \"scene\": " << json_string(spec.path) << ",\n  \"scene_hash\": \"" << hash << "\",\n";
   j << "  \"crumble_commit\": \"" << CRUMBLE_COMMIT << "\",\n";
   j << "  \"status\": " << json_string(status) << ",\n  \"seed\": " << spec.run.seed << ",\n";
+  j << "  \"resumed_from_step\": " << (resumed_from < 0 ? std::string("null") : std::to_string(resumed_from)) << ",\n";
   j << "  \"dt\": " << s.dt << ",\n  \"steps\": " << s.step << ",\n  \"time\": " << s.time << ",\n";
   j << "  \"balls\": " << s.size() << ",\n  \"bonds\": " << s.bonds.size()
     << ",\n  \"bonds_intact\": " << count_intact(s) << ",\n  \"breaks\": " << sim.breaks.size()
@@ -150,29 +152,80 @@ int cmd_check(const std::string& path, const std::vector<std::string>& sets) {
   return 0;
 }
 
-int cmd_run(const std::string& path, std::string out_dir, const std::vector<std::string>& sets) {
+int cmd_run(const std::string& path, std::string out_dir, const std::vector<std::string>& sets,
+            const std::string& resume_dir) {
   const auto t0 = std::chrono::steady_clock::now();
   const SceneSpec spec = read_scene(path, sets);
-  if (out_dir.empty()) out_dir = "out/" + std::filesystem::path(path).stem().string();
-  BuildReport rep;
-  Simulation sim = build_simulation(spec, &rep);
-  print_plan(spec, sim, rep);
-  RunOutput out(out_dir);
   const std::string hash = scene_hash(path, sets);
+  if (!resume_dir.empty()) {
+    if (!out_dir.empty() && out_dir != resume_dir)
+      throw std::runtime_error("--out " + out_dir + " and --resume " + resume_dir +
+                               " differ: a resumed run continues in the folder it wrote");
+    out_dir = resume_dir;
+  }
+  if (out_dir.empty()) out_dir = "out/" + std::filesystem::path(path).stem().string();
+
+  Simulation sim;
+  RunProgress progress;
+  std::optional<RunOutput> out;
+  std::vector<std::pair<double, std::string>> frames0, walls0;
+  std::int64_t resumed_from = -1;
+  if (!resume_dir.empty()) {
+    Checkpoint c = read_checkpoint_file(resume_dir, hash);
+    if (c.commit != CRUMBLE_COMMIT)
+      std::fprintf(stderr, "warning: %s was written by crumble %s, this is %s: the continuation may round differently\n",
+                   checkpoint_path(resume_dir).c_str(), c.commit.c_str(), CRUMBLE_COMMIT);
+    sim = std::move(c.sim);
+    progress = std::move(c.progress);
+    out.emplace(out_dir, c.cursor);
+    frames0 = std::move(c.cursor.frames);
+    walls0 = std::move(c.cursor.walls);
+    resumed_from = sim.scene.step;
+    std::printf("resumed      %s at step %lld: stage '%s' after %lld of its steps\n", checkpoint_path(resume_dir).c_str(),
+                (long long)sim.scene.step, progress.stage < spec.stages.size() ? spec.stages[progress.stage].name.c_str() : "(done)",
+                (long long)progress.k);
+  } else {
+    BuildReport rep;
+    sim = build_simulation(spec, &rep);
+    print_plan(spec, sim, rep);
+    out.emplace(out_dir);
+    std::filesystem::remove(checkpoint_path(out_dir));  // a checkpoint of an earlier run here is stale
+  }
 
   RunHooks hooks;
   hooks.row = [&](const Simulation& s, const Row& r) {
-    out.history_row(r);
-    out.new_breaks(s);
+    out->history_row(r);
+    out->new_breaks(s);
   };
-  hooks.psd = [&](const Simulation&, double strain, const Fragments& f) { out.psd_snapshot(strain, f); };
+  hooks.psd = [&](const Simulation&, double strain, const Fragments& f) { out->psd_snapshot(strain, f); };
 #ifdef CRUMBLE_HAVE_VTK
   std::optional<FrameSeries> frames;
-  if (spec.output.frames_every > 0 || spec.output.frames_every_strain > 0.0) frames.emplace(out_dir);
+  if (spec.output.frames_every > 0 || spec.output.frames_every_strain > 0.0)
+    frames.emplace(out_dir, std::move(frames0), std::move(walls0));
   hooks.frame = [&](const Simulation& sm, const Fragments& f) { frames->write(sm.scene, f); };
 #endif
   hooks.progress = print_progress;
   hooks.should_stop = [] { return g_stop.load(); };
+  // Checkpoints every checkpoint_every steps and/or checkpoint_minutes of wall time, and when
+  // a signal stops the run.
+  auto last_checkpoint = std::chrono::steady_clock::now();
+  const OutputSpec& o = spec.output;
+  hooks.checkpoint = [&](const Simulation& s, const RunProgress& p, bool stopping, double stage_seconds) {
+    const auto now = std::chrono::steady_clock::now();
+    const bool due = stopping || (o.checkpoint_every > 0 && s.scene.step % o.checkpoint_every == 0) ||
+                     (o.checkpoint_minutes > 0.0 &&
+                      std::chrono::duration<double>(now - last_checkpoint).count() >= 60.0 * o.checkpoint_minutes);
+    if (!due) return;
+    last_checkpoint = now;
+    out->new_breaks(s);
+    OutputCursor cursor = out->cursor();
+#ifdef CRUMBLE_HAVE_VTK
+    if (frames) { cursor.frames = frames->frames(); cursor.walls = frames->walls(); }
+#endif
+    RunProgress at = p;
+    at.seconds_before = stage_seconds;
+    write_checkpoint_file(out_dir, checkpoint_bytes(hash, CRUMBLE_COMMIT, s, at, cursor));
+  };
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 
@@ -180,7 +233,7 @@ int cmd_run(const std::string& path, std::string out_dir, const std::vector<std:
   std::string status = "completed";
   int code = 0;
   try {
-    stages = run_stages(sim, spec, hooks);
+    stages = run_stages(sim, spec, hooks, std::move(progress));
   } catch (const Interrupted& e) {
     std::fprintf(stderr, "\n%s\n", e.what());
     status = std::string("interrupted: ") + e.what();
@@ -194,11 +247,11 @@ int cmd_run(const std::string& path, std::string out_dir, const std::vector<std:
     status = std::string("failed: ") + e.what();
     code = 4;
   }
-  out.new_breaks(sim);
+  out->new_breaks(sim);
   const Fragments f = scene_fragments(sim.scene);
-  out.final_state(sim.scene, f);
+  out->final_state(sim.scene, f);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  out.summary(summary_json(spec, hash, sim, stages, seconds, status));
+  out->summary(summary_json(spec, hash, sim, stages, seconds, status, resumed_from));
   if (isatty(2)) std::fprintf(stderr, "\n");
   for (const StageResult& r : stages)
     std::printf("stage %-12s %lld steps in %.1f s, %lld of %lld bonds broke (%.2f%%)%s\n", r.name.c_str(),
@@ -236,13 +289,14 @@ int cmd_analyze(const std::string& path, double density) {
 int main(int argc, char** argv) {
   CLI::App app{"crumble: a reference DEM engine for crushable granular materials"};
   app.require_subcommand(1);
-  std::string scene, out, frame;
+  std::string scene, out, frame, resume;
   std::vector<std::string> sets;
   double density = 2600.0;
   CLI::App* run = app.add_subcommand("run", "run a scene");
   run->add_option("scene", scene, "scene file (TOML)")->required();
   run->add_option("--out", out, "output folder (default out/<scene name>)");
   run->add_option("--set", sets, "override a scene key: KEY=VALUE (TOML value)");
+  run->add_option("--resume", resume, "continue the run in DIR from its last checkpoint (same scene and --set)");
   CLI::App* check = app.add_subcommand("check", "validate a scene and print what it resolves to");
   check->add_option("scene", scene, "scene file (TOML)")->required();
   check->add_option("--set", sets, "override a scene key: KEY=VALUE (TOML value)");
@@ -251,7 +305,7 @@ int main(int argc, char** argv) {
   analyze->add_option("--density", density, "ball density for masses, kg/m^3 (default 2600)");
   CLI11_PARSE(app, argc, argv);
   try {
-    if (*run) return cmd_run(scene, out, sets);
+    if (*run) return cmd_run(scene, out, sets, resume);
     if (*check) return cmd_check(scene, sets);
     return cmd_analyze(frame, density);
   } catch (const SceneError& e) {

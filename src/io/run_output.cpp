@@ -41,6 +41,45 @@ RunOutput::RunOutput(const std::string& dir) : dir_(dir) {
   check_psd();
 }
 
+namespace {
+
+// Cuts `path` back to `bytes` and opens it for appending.
+std::FILE* reopen_at(const std::string& path, std::int64_t bytes) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec || std::int64_t(size) < bytes)
+    throw std::runtime_error("cannot resume: " + path + (ec ? " is missing" : " is shorter than at the checkpoint") +
+                             "; resume in the folder the run wrote");
+  std::filesystem::resize_file(path, std::uintmax_t(bytes), ec);
+  if (ec) throw std::runtime_error("cannot resume: cannot cut " + path + " back: " + ec.message());
+  return open_file(path, "a");
+}
+
+std::int64_t position(std::FILE* f) { return std::int64_t(std::ftell(f)); }
+
+}  // namespace
+
+RunOutput::RunOutput(const std::string& dir, const OutputCursor& c) : dir_(dir) {
+  history_ = reopen_at(dir + "/history.csv", c.history_bytes);
+  breaks_ = reopen_at(dir + "/breaks.csv", c.breaks_bytes);
+  std::fclose(reopen_at(dir + "/psd.csv", c.psd_bytes));
+  psd_.open(dir + "/psd.csv", std::ios::app);
+  if (!psd_) throw std::runtime_error("cannot open " + dir + "/psd.csv for appending");
+  breaks_written_ = std::size_t(c.breaks_written);
+}
+
+OutputCursor RunOutput::cursor() {
+  check(history_, "history.csv");
+  check(breaks_, "breaks.csv");
+  check_psd();
+  OutputCursor c;
+  c.history_bytes = position(history_);
+  c.breaks_bytes = position(breaks_);
+  c.psd_bytes = std::int64_t(psd_.tellp());
+  c.breaks_written = std::int64_t(breaks_written_);
+  return c;
+}
+
 RunOutput::~RunOutput() {
   for (std::FILE* f : {history_, breaks_})
     if (f) std::fclose(f);

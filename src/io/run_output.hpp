@@ -5,6 +5,7 @@
 #include <fstream>
 #include <string>
 
+#include "io/checkpoint.hpp"
 #include "protocol/stages.hpp"
 
 namespace crumble {
@@ -14,6 +15,10 @@ class RunOutput {
   // Creates `dir` (and parents) and opens the CSV files with their headers. Throws
   // std::runtime_error naming the path if it cannot.
   explicit RunOutput(const std::string& dir);
+  // Continues the files of a run from a checkpoint: each CSV file is cut back to the bytes it
+  // had when the checkpoint was written (rows written after it are written again) and appended.
+  // Throws std::runtime_error naming the file if one is missing or shorter than the cursor.
+  RunOutput(const std::string& dir, const OutputCursor& resume);
   ~RunOutput();
   RunOutput(const RunOutput&) = delete;
   RunOutput& operator=(const RunOutput&) = delete;
@@ -24,6 +29,8 @@ class RunOutput {
   void final_state(const Scene& s, const Fragments& f) const;
   void summary(const std::string& json) const;
   const std::string& dir() const { return dir_; }
+  // Where each file is now (every row flushed), for a checkpoint.
+  OutputCursor cursor();
 
  private:
   std::string dir_;

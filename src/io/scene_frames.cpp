@@ -16,8 +16,11 @@ const std::string& with_frames_folder(const std::string& dir) {
 
 }  // namespace
 
-FrameSeries::FrameSeries(const std::string& dir)
-    : dir_(with_frames_folder(dir)), balls_pvd_(dir + "/frames.pvd"), walls_pvd_(dir + "/walls.pvd") {}
+FrameSeries::FrameSeries(const std::string& dir, std::vector<std::pair<double, std::string>> frames,
+                         std::vector<std::pair<double, std::string>> walls)
+    : dir_(with_frames_folder(dir)),
+      balls_pvd_(dir + "/frames.pvd", std::move(frames)),
+      walls_pvd_(dir + "/walls.pvd", std::move(walls)) {}
 
 void FrameSeries::write(const Scene& s, const Fragments& f) {
   // Per ball: the D of its fragment (fragments are labelled by their smallest ball index).

@@ -11,9 +11,14 @@ namespace crumble {
 
 class FrameSeries {
  public:
-  explicit FrameSeries(const std::string& dir);  // creates dir/frames
+  // Creates dir/frames; a resumed run passes the frames listed so far (OutputCursor).
+  explicit FrameSeries(const std::string& dir,
+                       std::vector<std::pair<double, std::string>> frames = {},
+                       std::vector<std::pair<double, std::string>> walls = {});
   // Writes one frame of the scene as it is now, with its fragments.
   void write(const Scene& s, const Fragments& f);
+  const std::vector<std::pair<double, std::string>>& frames() const { return balls_pvd_.entries(); }
+  const std::vector<std::pair<double, std::string>>& walls() const { return walls_pvd_.entries(); }
 
  private:
   std::string dir_;

@@ -133,7 +133,10 @@ struct OutputSpec {
   std::int64_t frames_every = 0;         // steps between VTK frames, 0: none
   double frames_every_strain = 0.0;      // axial strain between frames (triaxial), 0: none
   std::vector<double> psd_at_strain;     // axial strains of psd.csv snapshots
-  std::int64_t checkpoint_every = 0;     // steps between checkpoints, 0: none (issue 8)
+  // Checkpoints (DIR/checkpoint.bin, src/io/checkpoint.hpp): every so many steps and/or every so
+  // many minutes of wall time, whichever comes first; 0: never (a stop signal still writes one).
+  std::int64_t checkpoint_every = 0;     // steps
+  double checkpoint_minutes = 0.0;       // minutes of wall time
 };
 
 struct SceneSpec {

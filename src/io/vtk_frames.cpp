@@ -284,7 +284,10 @@ std::string frame_file_name(std::int64_t step) {
   return buf;
 }
 
-PvdWriter::PvdWriter(std::string pvd_path) : path_(std::move(pvd_path)) { rewrite(); }
+PvdWriter::PvdWriter(std::string pvd_path, std::vector<std::pair<double, std::string>> entries)
+    : path_(std::move(pvd_path)), entries_(std::move(entries)) {
+  rewrite();
+}
 
 void PvdWriter::add(double time, const std::string& relative_file) {
   if (!std::isfinite(time) || (!entries_.empty() && !(time > entries_.back().first))) {

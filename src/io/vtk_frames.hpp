@@ -82,7 +82,9 @@ std::string frame_file_name(std::int64_t step);
 // frames by time); file names are relative to the .pvd's directory.
 class PvdWriter {
  public:
-  explicit PvdWriter(std::string pvd_path);
+  // Starts the collection with `entries` (a resumed run's frames so far) and writes it.
+  explicit PvdWriter(std::string pvd_path, std::vector<std::pair<double, std::string>> entries = {});
+  const std::vector<std::pair<double, std::string>>& entries() const { return entries_; }
   // Lists `relative_file` at `time` (s). Throws std::invalid_argument if time is not finite
   // or not greater than the previous time, std::runtime_error if the file cannot be written.
   void add(double time, const std::string& relative_file);

@@ -31,70 +31,74 @@ void servo_walls(Scene& s, const StageSpec& st, const bool servo_axes[3]) {
 }
 
 struct StageRunner {
-  StageRunner(Simulation& sim_, const SceneSpec& spec_, const RunHooks& hooks_, const StageSpec& st_)
-      : sim(sim_), spec(spec_), hooks(hooks_), st(st_) {}
+  StageRunner(Simulation& sim_, const SceneSpec& spec_, const RunHooks& hooks_, const StageSpec& st_,
+              RunProgress& p_)
+      : sim(sim_), spec(spec_), hooks(hooks_), st(st_), p(p_), k0(p_.k) {}
   Simulation& sim;
   const SceneSpec& spec;
   const RunHooks& hooks;
   const StageSpec& st;
-  StageReference ref;
-  std::int64_t k = 0;  // steps done in this stage
-  std::size_t next_psd = 0;
-  double next_frame_strain = 0.0;
-  Clock::time_point t0{}, last_progress{};  // set by begin()
-  Row last;
+  RunProgress& p;                 // p.k: steps done in this stage
+  const std::int64_t k0;          // steps the stage had done when this process took it up
+  Clock::time_point t0 = Clock::now(), last_progress = t0;
 
-  // Called after each step: history rows, PSD snapshots, frames, progress.
+  double seconds() const { return p.seconds_before + std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+  // Called after each step: history rows, PSD snapshots, frames, checkpoints, progress.
   void observe(bool final_row, double fraction, const std::string& detail) {
     const OutputSpec& out = spec.output;
+    const std::int64_t k = p.k;
     const bool row_due = final_row || k % out.history_every == 0;
     const double strain = st.kind == StageKind::triaxial
-                              ? (ref.L0.z() - box_stress(sim.scene, sim.scene.dt).L.z()) / ref.L0.z()
+                              ? (p.ref.L0.z() - box_stress(sim.scene, sim.scene.dt).L.z()) / p.ref.L0.z()
                               : 0.0;
     // The last row reports step n while the stage stops on the strain at n+1: snapshots up to
     // the stage's target are all written by the end of the stage.
     const double reached = final_row ? std::max(strain, st.axial_strain) : strain;
-    const bool psd_due = st.kind == StageKind::triaxial && next_psd < out.psd_at_strain.size() &&
-                         reached >= out.psd_at_strain[next_psd];
+    const bool psd_due = st.kind == StageKind::triaxial && p.next_psd < out.psd_at_strain.size() &&
+                         reached >= out.psd_at_strain[p.next_psd];
     const bool frame_due =
         (out.frames_every > 0 && k % out.frames_every == 0) ||
-        (st.kind == StageKind::triaxial && out.frames_every_strain > 0.0 && strain >= next_frame_strain);
+        (st.kind == StageKind::triaxial && out.frames_every_strain > 0.0 && strain >= p.next_frame_strain);
     if (row_due || psd_due || frame_due) {
       const Fragments now = scene_fragments(sim.scene);
       if (row_due) {
-        last = measure(sim, st.name, ref, now);
-        if (hooks.row) hooks.row(sim, last);
+        p.last = measure(sim, st.name, p.ref, now);
+        if (hooks.row) hooks.row(sim, p.last);
       }
-      while (psd_due && next_psd < out.psd_at_strain.size() && reached >= out.psd_at_strain[next_psd]) {
-        if (hooks.psd) hooks.psd(sim, out.psd_at_strain[next_psd], now);
-        ++next_psd;
+      while (psd_due && p.next_psd < out.psd_at_strain.size() && reached >= out.psd_at_strain[p.next_psd]) {
+        if (hooks.psd) hooks.psd(sim, out.psd_at_strain[p.next_psd], now);
+        ++p.next_psd;
       }
       if (frame_due) {
         if (hooks.frame) hooks.frame(sim, now);
-        while (out.frames_every_strain > 0.0 && strain >= next_frame_strain)
-          next_frame_strain += out.frames_every_strain;
+        while (out.frames_every_strain > 0.0 && strain >= p.next_frame_strain)
+          p.next_frame_strain += out.frames_every_strain;
       }
     }
     if (hooks.should_stop && (k & 255) == 0 && hooks.should_stop()) {
+      // The checkpoint first: a resumed run cuts the files back to it, so the extra row left
+      // for the step it stopped at is not kept twice.
+      if (hooks.checkpoint) hooks.checkpoint(sim, p, true, seconds());
       if (!final_row) {  // leave a row for the step it stopped at
-        last = measure(sim, st.name, ref, scene_fragments(sim.scene));
-        if (hooks.row) hooks.row(sim, last);
+        p.last = measure(sim, st.name, p.ref, scene_fragments(sim.scene));
+        if (hooks.row) hooks.row(sim, p.last);
       }
       throw Interrupted("interrupted in stage '" + st.name + "' after step " +
                         std::to_string(sim.scene.step - 1) + "; the files hold every row up to it");
     }
+    if (hooks.checkpoint) hooks.checkpoint(sim, p, false, seconds());
     const auto t = Clock::now();
     if (hooks.progress && (k & 255) == 0 && t - last_progress > std::chrono::seconds(2)) {
       last_progress = t;
       const double sec = std::chrono::duration<double>(t - t0).count();
-      hooks.progress({st.name, k, fraction, double(k) / sec, detail});
+      hooks.progress({st.name, k, fraction, double(k - k0) / sec, detail});
     }
   }
 
   // The first step of a stage also fixes its references (SPEC 5: at the start of shearing
   // strains and cumulative energies restart at zero, N_p and the initial PSD are recorded).
   void begin() {
-    t0 = last_progress = Clock::now();
     Scene& s = sim.scene;
     s.stage_friction = st.friction ? *st.friction : -1.0;
     s.stage_intra_friction = st.intra_friction ? *st.intra_friction : -1.0;
@@ -102,12 +106,9 @@ struct StageRunner {
     update_neighbors(sim, true);
     refresh_pair_friction(s);
     if (!spec.run.dt) s.dt = spec.run.dt_safety * critical_time_step(s);
-    ref.L0 = box_lengths(s);
+    p.ref.L0 = box_lengths(s);
     sim.restart_ledger = true;
-  }
-  void after_first_step() {
-    ref.bonds_intact0 = count_intact(sim.scene);
-    ref.fragments0 = scene_fragments(sim.scene).list;
+    p.begun = true;
   }
 
   void one_step(const bool servo_axes[3]) {
@@ -115,7 +116,11 @@ struct StageRunner {
     compute_forces(sim);
     if (servo_axes) servo_walls(sim.scene, st, servo_axes);
     advance(sim);
-    if (k == 0) after_first_step();
+    if (p.k == 0) {
+      p.ref.bonds_intact0 = p.bonds_intact_at_start = count_intact(sim.scene);
+      p.ref.fragments0 = scene_fragments(sim.scene).list;
+    }
+    ++p.k;
   }
 };
 
@@ -127,78 +132,83 @@ std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0) {
 
 }  // namespace
 
-std::vector<StageResult> run_stages(Simulation& sim, const SceneSpec& spec, const RunHooks& hooks) {
-  std::vector<StageResult> results;
+std::vector<StageResult> run_stages(Simulation& sim, const SceneSpec& spec, const RunHooks& hooks,
+                                    RunProgress p) {
   Scene& s = sim.scene;
-  for (const StageSpec& st : spec.stages) {
-    StageRunner run(sim, spec, hooks, st);
-    run.begin();
-    StageResult res;
-    res.name = st.name;
-    res.friction = st.friction ? *st.friction : -1.0;
-    res.dt = s.dt;
+  for (; p.stage < spec.stages.size(); ++p.stage) {
+    const StageSpec& st = spec.stages[p.stage];
+    StageRunner run(sim, spec, hooks, st, p);
     if (st.kind != StageKind::free && !has_box(s))
       throw StageFailure("stage '" + st.name + "' needs the six box walls of [specimen]");
+    // A stage taken up from a checkpoint continues where it was; a new one starts here.
+    const bool fresh = !p.begun;
+    if (fresh) run.begin();
 
     if (st.kind == StageKind::free) {
       const std::int64_t n = st.steps ? *st.steps : std::max<std::int64_t>(1, std::llround(*st.duration / s.dt));
-      for (run.k = 0; run.k < n;) {
+      while (p.k < n) {
         run.one_step(nullptr);
-        if (run.k == 0) res.bonds_intact_at_start = run.ref.bonds_intact0;
-        ++run.k;
-        run.observe(run.k == n, double(run.k) / double(n), "");
+        run.observe(p.k == n, double(p.k) / double(n), "");
       }
     } else if (st.kind == StageKind::isotropic) {
       const bool all[3] = {true, true, true};
-      for (Wall& W : s.walls) W.velocity.setZero();
-      bool done = false;
-      double worst = 0.0, ratio = 0.0;
-      while (!done) {
-        if (run.k >= st.max_steps)
+      if (fresh)
+        for (Wall& W : s.walls) W.velocity.setZero();
+      while (!p.done) {
+        if (p.k >= st.max_steps)
           throw StageFailure(
               "stage '" + st.name + "' did not reach equilibrium within max_steps = " +
-              std::to_string(st.max_steps) + format(": worst wall stress %.3g%% off the target (needs %.3g%%), ", 100.0 * worst, 100.0 * st.stress_tolerance) +
-              format("unbalanced ratio %.3g (needs %.3g); raise max_steps or loosen stress_tolerance / unbalanced_ratio", ratio, st.unbalanced_ratio));
+              std::to_string(st.max_steps) + format(": worst wall stress %.3g%% off the target (needs %.3g%%), ", 100.0 * p.worst, 100.0 * st.stress_tolerance) +
+              format("unbalanced ratio %.3g (needs %.3g); raise max_steps or loosen stress_tolerance / unbalanced_ratio", p.ratio, st.unbalanced_ratio));
         run.one_step(all);
-        if (run.k == 0) res.bonds_intact_at_start = run.ref.bonds_intact0;
-        ++run.k;
         // Equilibrium check every 100 steps: every wall within tolerance, forces balanced.
-        if (run.k % 100 == 0) {
+        if (p.k % 100 == 0) {
           const BoxStress b = box_stress(s, s.dt);
-          worst = 0.0;
-          for (double sw : b.sigma_wall) worst = std::max(worst, std::abs(sw - st.confining_stress) / st.confining_stress);
-          ratio = unbalanced_force_ratio(s);
-          done = worst <= st.stress_tolerance && ratio <= st.unbalanced_ratio;
+          p.worst = 0.0;
+          for (double sw : b.sigma_wall) p.worst = std::max(p.worst, std::abs(sw - st.confining_stress) / st.confining_stress);
+          p.ratio = unbalanced_force_ratio(s);
+          p.done = p.worst <= st.stress_tolerance && p.ratio <= st.unbalanced_ratio;
         }
-        run.observe(done, -1.0, format("stress off %.3g%%, unbalanced %.3g", 100.0 * worst, ratio));
+        run.observe(p.done, -1.0, format("stress off %.3g%%, unbalanced %.3g", 100.0 * p.worst, p.ratio));
       }
     } else {  // triaxial
       const bool lateral[3] = {true, true, false};
-      s.walls[4].velocity = st.platen_velocity * s.walls[4].normal;
-      s.walls[5].velocity = st.platen_velocity * s.walls[5].normal;
-      double strain = 0.0;
-      while (strain < st.axial_strain) {
-        if (run.k >= st.max_steps)
-          throw StageFailure("stage '" + st.name + "' reached only " + format("%.4g axial strain", strain) +
+      if (fresh) {
+        s.walls[4].velocity = st.platen_velocity * s.walls[4].normal;
+        s.walls[5].velocity = st.platen_velocity * s.walls[5].normal;
+      }
+      const auto axial_strain = [&] { return (p.ref.L0.z() - box_lengths(s).z()) / p.ref.L0.z(); };
+      while (axial_strain() < st.axial_strain) {
+        if (p.k >= st.max_steps)
+          throw StageFailure("stage '" + st.name + "' reached only " + format("%.4g axial strain", axial_strain()) +
                              " within max_steps = " + std::to_string(st.max_steps));
         run.one_step(lateral);
-        if (run.k == 0) res.bonds_intact_at_start = run.ref.bonds_intact0;
-        ++run.k;
-        strain = (run.ref.L0.z() - box_lengths(s).z()) / run.ref.L0.z();
+        const double strain = axial_strain();
         run.observe(strain >= st.axial_strain, strain / st.axial_strain, format("axial strain %.4f", strain));
       }
       s.walls[4].velocity.setZero();
       s.walls[5].velocity.setZero();
     }
-    res.steps = run.k;
-    res.seconds = std::chrono::duration<double>(Clock::now() - run.t0).count();
-    res.last = run.last;
+    StageResult res;
+    res.name = st.name;
+    res.friction = st.friction ? *st.friction : -1.0;
+    res.dt = s.dt;
+    res.steps = p.k;
+    res.seconds = run.seconds();
+    res.last = p.last;
+    res.bonds_intact_at_start = p.bonds_intact_at_start;
     res.bonds_broken = res.bonds_intact_at_start - count_intact(s);
     res.bonds_overstressed = count_overstressed(s);
     s.suspend_breakage = false;
-    results.push_back(res);
+    p.results.push_back(res);
+    // The next stage starts from scratch (only the finished results carry over).
+    std::vector<StageResult> results = std::move(p.results);
+    const std::size_t stage = p.stage;  // the loop's ++ moves on to the next stage
+    p = RunProgress{};
+    p.stage = stage;
+    p.results = std::move(results);
   }
-  return results;
+  return p.results;
 }
 
 }  // namespace crumble

@@ -24,12 +24,18 @@ struct Progress {
   std::string detail;          // e.g. strain or unbalanced ratio
 };
 
+struct RunProgress;
+
 struct RunHooks {
   std::function<void(const Simulation&, const Row&)> row;  // every history row
   std::function<void(const Simulation&, double strain, const Fragments&)> psd;  // psd_at_strain
   std::function<void(const Simulation&, const Fragments&)> frame;  // VTK frames
   std::function<void(const Progress&)> progress;  // about every 2 s of wall time
   std::function<bool()> should_stop;  // asked every 256 steps; true: stop after this step
+  // After every complete step (its rows, snapshots and frames written): the state is then a
+  // consistent point to continue from. `stopping`: the run is about to stop on a signal;
+  // `stage_seconds`: wall time of the stage so far, earlier processes included.
+  std::function<void(const Simulation&, const RunProgress&, bool stopping, double stage_seconds)> checkpoint;
 };
 
 // A run stopped from outside (SIGINT/SIGTERM) between two steps.
@@ -48,7 +54,26 @@ struct StageResult {
   Row last;                     // the final history row
 };
 
-// Runs every stage of the scene; throws StageFailure with a message saying how far it got.
-std::vector<StageResult> run_stages(Simulation& sim, const SceneSpec& spec, const RunHooks& hooks);
+// Where a run is in its list of stages: everything besides the Simulation that the stage loops
+// carry from one step to the next. A checkpoint stores it; run_stages continues from it.
+struct RunProgress {
+  std::size_t stage = 0;       // index into SceneSpec::stages of the stage under way
+  bool begun = false;          // the stage's begin() ran (its references are set)
+  std::int64_t k = 0;          // steps done in this stage
+  StageReference ref;          // the stage's references (box, N_p, initial PSD)
+  std::int64_t bonds_intact_at_start = 0;
+  std::size_t next_psd = 0;    // next entry of psd_at_strain to write
+  double next_frame_strain = 0.0;  // axial strain of the next frame
+  bool done = false;           // isotropic: equilibrium reached
+  double worst = 0.0, ratio = 0.0;  // isotropic: last equilibrium check (for messages)
+  double seconds_before = 0.0;  // wall time of this stage in earlier (interrupted) processes
+  Row last;                    // the stage's latest history row
+  std::vector<StageResult> results;  // stages finished
+};
+
+// Runs the stages of the scene from `progress` (a fresh RunProgress: from the start) and
+// returns the results of every stage; throws StageFailure with a message saying how far it got.
+std::vector<StageResult> run_stages(Simulation& sim, const SceneSpec& spec, const RunHooks& hooks,
+                                    RunProgress progress = {});
 
 }  // namespace crumble

@@ -397,8 +397,8 @@ TEST(SceneToml, NotYetSupportedAndOutput) {
   l.insert(l.end(), {"[import]", "balls = \"balls.csv\""});  // [import] replaces [[ball]] (issue 7)
   expect_error(l, at(int(l.size()) - 1), "import", {"given together with [[ball]] entries"});
   l = ball_scene();
-  l.insert(l.end(), {"[output]", "checkpoint_every = 1000"});
-  expect_error(l, at(int(l.size())), "output.checkpoint_every", {"not yet supported"});
+  l.insert(l.end(), {"[output]", "checkpoint_minutes = -1.0"});
+  expect_error(l, at(int(l.size())), "output.checkpoint_minutes", {">= 0"});
   l = ball_scene();
   l.insert(l.end(), {"[output]", "psd_at_strain = [0.0, 0.1, 0.1]"});
   expect_error(l, at(int(l.size())), "output.psd_at_strain", {"element 2", "strictly increasing"});

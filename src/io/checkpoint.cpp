@@ -1,0 +1,283 @@
+#include "io/checkpoint.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <type_traits>
+
+namespace crumble {
+
+namespace {
+
+constexpr char kMagic[8] = {'C', 'R', 'U', 'M', 'B', 'L', 'E', '\x01'};
+constexpr std::size_t kHeader = 8 + 4 + 8;  // magic, version, payload length
+
+// A field added to one of these structs must be added to its visit() below, or a resumed run
+// silently loses it; the sizes make the compiler stop whoever changes them (x86-64 g++ layout).
+static_assert(sizeof(ContactState) == 64, "update visit(ContactState) in checkpoint.cpp");
+static_assert(sizeof(Pair) == 104, "update visit(Pair) in checkpoint.cpp");
+static_assert(sizeof(WallPair) == 96, "update visit(WallPair) in checkpoint.cpp");
+static_assert(sizeof(BondState) == 152, "update visit(BondState) in checkpoint.cpp");
+static_assert(sizeof(BondParams) == 40, "update visit(BondParams) in checkpoint.cpp");
+static_assert(sizeof(EnergyLedger) == 12 * 8, "update visit(EnergyLedger) in checkpoint.cpp");
+static_assert(sizeof(Row) == 240, "update visit(Row) in checkpoint.cpp");
+static_assert(sizeof(Wall) == 208, "update visit(Wall) in checkpoint.cpp");
+static_assert(sizeof(Scene) == 640, "update visit(Scene) in checkpoint.cpp");
+static_assert(sizeof(Simulation) == 952, "update visit(Simulation) in checkpoint.cpp");
+static_assert(sizeof(BreakRecord) == 64, "update visit(Simulation)'s breaks in checkpoint.cpp");
+static_assert(sizeof(RunProgress) == 400, "update visit(RunProgress) in checkpoint.cpp");
+static_assert(sizeof(StageResult) == 328, "update visit(StageResult) in checkpoint.cpp");
+static_assert(sizeof(Fragment) == 24, "update visit(RunProgress)'s fragments in checkpoint.cpp");
+static_assert(sizeof(OutputCursor) == 80, "update visit(OutputCursor) in checkpoint.cpp");
+
+std::uint64_t fnv1a(const char* p, std::size_t n) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (std::size_t k = 0; k < n; ++k) { h ^= static_cast<unsigned char>(p[k]); h *= 1099511628211ull; }
+  return h;
+}
+
+// Appends fields to a byte string.
+struct Writer {
+  std::string buf;
+  void raw(const void* p, std::size_t n) { buf.append(static_cast<const char*>(p), n); }
+  void operator()(const bool& b) { const char c = b ? 1 : 0; raw(&c, 1); }
+  template <class T>
+    requires(std::is_integral_v<T> || std::is_enum_v<T>)
+  void operator()(const T& x) {
+    const std::int64_t v = static_cast<std::int64_t>(x);
+    raw(&v, 8);
+  }
+  void operator()(const double& x) { raw(&x, 8); }
+  void operator()(const Vec3& x) { for (int k = 0; k < 3; ++k) (*this)(x[k]); }
+  void operator()(const std::string& s) { count(s.size()); raw(s.data(), s.size()); }
+  void count(std::size_t n) { (*this)(static_cast<std::int64_t>(n)); }
+  template <class T, class F>
+  void seq(const std::vector<T>& v, F each) {
+    count(v.size());
+    for (const T& e : v) each(e);
+  }
+  template <class T>
+  void operator()(const std::vector<T>& v) { seq(v, [this](const T& e) { (*this)(e); }); }
+};
+
+// Reads fields back in the same order; every read is bounds-checked.
+struct Reader {
+  const std::string& buf;
+  std::size_t pos;
+  std::size_t end;
+  const std::string& source;
+  void raw(void* p, std::size_t n) {
+    if (n > end - pos) throw CheckpointError(source + ": truncated payload");
+    std::memcpy(p, buf.data() + pos, n);
+    pos += n;
+  }
+  void operator()(bool& b) {
+    char c;
+    raw(&c, 1);
+    if (c != 0 && c != 1) throw CheckpointError(source + ": malformed payload (a flag is neither 0 nor 1)");
+    b = c == 1;
+  }
+  template <class T>
+    requires(std::is_integral_v<T> || std::is_enum_v<T>)
+  void operator()(T& x) {
+    std::int64_t v;
+    raw(&v, 8);
+    using U = std::conditional_t<std::is_enum_v<T>, std::underlying_type<T>, std::type_identity<T>>::type;
+    if (v < std::int64_t(std::numeric_limits<U>::min()) ||
+        (v > 0 && std::uint64_t(v) > std::uint64_t(std::numeric_limits<U>::max())))
+      throw CheckpointError(source + ": malformed payload (an integer out of its range)");
+    x = static_cast<T>(v);
+  }
+  void operator()(double& x) { raw(&x, 8); }
+  void operator()(Vec3& x) { for (int k = 0; k < 3; ++k) (*this)(x[k]); }
+  void operator()(std::string& s) {
+    s.resize(count(1));
+    raw(s.data(), s.size());
+  }
+  // A count of elements of at least `min_bytes` each: never more than the bytes left.
+  std::size_t count(std::size_t min_bytes) {
+    std::int64_t n;
+    (*this)(n);
+    if (n < 0 || std::uint64_t(n) > (end - pos) / min_bytes)
+      throw CheckpointError(source + ": malformed payload (a count larger than the file)");
+    return std::size_t(n);
+  }
+  template <class T, class F>
+  void seq(std::vector<T>& v, F each) {
+    v.resize(count(1));
+    for (T& e : v) each(e);
+  }
+  template <class T>
+  void operator()(std::vector<T>& v) { seq(v, [this](T& e) { (*this)(e); }); }
+};
+
+// One field list per struct, shared by Writer (S const) and Reader (S mutable).
+template <class A, class S> void visit_contact(A& a, S& c) { a(c.Fs); a(c.n); a(c.Fn); a(c.active); }
+template <class A, class S> void visit_pair(A& a, S& p) {
+  a(p.i); a(p.j); a(p.Kn); a(p.Ks); a(p.mu); a(p.same_agglomerate); visit_contact(a, p.state);
+}
+template <class A, class S> void visit_wall_pair(A& a, S& p) {
+  a(p.ball); a(p.wall); a(p.Kn); a(p.Ks); a(p.mu); visit_contact(a, p.state);
+}
+template <class A, class S> void visit_bond(A& a, S& b) {
+  a(b.i); a(b.j); a(b.material);
+  auto& s = b.state;
+  a(s.Rb); a(s.A); a(s.I); a(s.J); a(s.inv_A); a(s.Rb_by_I); a(s.Rb_by_J);
+  a(s.Fbn); a(s.Fbs); a(s.Mbn); a(s.Mbs); a(s.n); a(s.intact);
+}
+template <class A, class S> void visit_bond_params(A& a, S& p) {
+  a(p.kn_bar); a(p.ks_bar); a(p.sigma_c); a(p.tau_c); a(p.breakable);
+}
+template <class A, class S> void visit_wall(A& a, S& w) {
+  a(w.name); a(w.point); a(w.normal); a(w.velocity); a(w.kn); a(w.ks); a(w.mu);
+  a(w.force); a(w.force_prev); a(w.velocity_prev); a(w.contacts);
+}
+template <class A, class S> void visit_ledger(A& a, S& e) {
+  a(e.boundary); a(e.body); a(e.friction); a(e.damping); a(e.bond_released); a(e.contact_released);
+  a(e.strain); a(e.bond); a(e.kinetic); a(e.strain0); a(e.bond0); a(e.kinetic0);
+}
+template <class A, class S> void visit_row(A& a, S& r) {
+  a(r.step); a(r.time); a(r.stage); a(r.axial_strain); a(r.volumetric_strain); a(r.sigma_1);
+  a(r.sigma_3); a(r.q); a(r.p); a(r.stress_ratio); a(r.bonds_intact); a(r.bond_broken_ratio);
+  a(r.breakage_index); a(r.breakage_index_hardin); a(r.fragments); visit_ledger(a, r.E);
+}
+template <class A, class S> void visit_scene(A& a, S& s) {
+  a(s.x); a(s.v); a(s.w); a(s.f); a(s.t); a(s.f_applied); a(s.m_applied); a(s.f_book); a(s.m_book);
+  a(s.r); a(s.mass); a(s.inv_m); a(s.inv_I); a(s.kn); a(s.ks); a(s.mu); a(s.fixed); a(s.agglomerate);
+  a.seq(s.pairs, [&](auto& p) { visit_pair(a, p); });
+  a.seq(s.wall_pairs, [&](auto& p) { visit_wall_pair(a, p); });
+  a.seq(s.bonds, [&](auto& b) { visit_bond(a, b); });
+  a.seq(s.bond_params, [&](auto& p) { visit_bond_params(a, p); });
+  a.seq(s.walls, [&](auto& w) { visit_wall(a, w); });
+  a(s.gravity); a(s.damping); a(s.density_scaling); a(s.dt); a(s.time); a(s.step);
+  a(s.stage_friction); a(s.stage_intra_friction); a(s.suspend_breakage);
+}
+// Not stored: the Verlet grid's and pair finder's scratch arrays (rebuilt on use).
+template <class A, class S> void visit_simulation(A& a, S& sim) {
+  visit_scene(a, sim.scene);
+  visit_ledger(a, sim.ledger);
+  a(sim.verlet.skin); a(sim.verlet.x_ref); a(sim.verlet.wall_ref); a(sim.verlet.rebuilds);
+  a.seq(sim.breaks, [&](auto& b) {
+    a(b.step); a(b.time); a(b.bond); a(b.i); a(b.j); a(b.mode); a(b.position); a(b.energy);
+  });
+  a(sim.restart_ledger);
+}
+template <class A, class S> void visit_result(A& a, S& r) {
+  a(r.name); a(r.friction); a(r.steps); a(r.dt); a(r.seconds); a(r.bonds_intact_at_start);
+  a(r.bonds_broken); a(r.bonds_overstressed); visit_row(a, r.last);
+}
+template <class A, class S> void visit_progress(A& a, S& p) {
+  a(p.stage); a(p.begun); a(p.k); a(p.ref.L0); a(p.ref.bonds_intact0);
+  a.seq(p.ref.fragments0, [&](auto& f) { a(f.label); a(f.balls); a(f.mass); a(f.D); });
+  a(p.bonds_intact_at_start); a(p.next_psd); a(p.next_frame_strain); a(p.done); a(p.worst);
+  a(p.ratio); a(p.seconds_before); visit_row(a, p.last);
+  a.seq(p.results, [&](auto& r) { visit_result(a, r); });
+}
+template <class A, class S> void visit_cursor(A& a, S& c) {
+  a(c.history_bytes); a(c.breaks_bytes); a(c.psd_bytes); a(c.breaks_written);
+  a.seq(c.frames, [&](auto& e) { a(e.first); a(e.second); });
+  a.seq(c.walls, [&](auto& e) { a(e.first); a(e.second); });
+}
+
+}  // namespace
+
+std::string checkpoint_path(const std::string& dir) { return dir + "/checkpoint.bin"; }
+
+std::string checkpoint_bytes(const std::string& scene_hash, const std::string& commit,
+                             const Simulation& sim, const RunProgress& progress,
+                             const OutputCursor& cursor) {
+  Writer w;
+  w(scene_hash);
+  w(commit);
+  w(sim.scene.step);
+  visit_simulation(w, sim);
+  visit_progress(w, progress);
+  visit_cursor(w, cursor);
+  std::string out(kMagic, sizeof kMagic);
+  const std::uint32_t version = kCheckpointVersion;
+  const std::uint64_t length = w.buf.size();
+  out.append(reinterpret_cast<const char*>(&version), 4);
+  out.append(reinterpret_cast<const char*>(&length), 8);
+  out += w.buf;
+  const std::uint64_t sum = fnv1a(w.buf.data(), w.buf.size());
+  out.append(reinterpret_cast<const char*>(&sum), 8);
+  return out;
+}
+
+Checkpoint parse_checkpoint(const std::string& bytes, const std::string& source) {
+  if (bytes.size() < kHeader || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
+    throw CheckpointError(source + ": not a crumble checkpoint (no CRUMBLE header)");
+  std::uint32_t version;
+  std::uint64_t length;
+  std::memcpy(&version, bytes.data() + 8, 4);
+  std::memcpy(&length, bytes.data() + 12, 8);
+  if (version != kCheckpointVersion)
+    throw CheckpointError(source + ": checkpoint format version " + std::to_string(version) +
+                          ", this crumble reads version " + std::to_string(kCheckpointVersion) +
+                          "; resume it with the crumble that wrote it");
+  if (bytes.size() != kHeader + length + 8)
+    throw CheckpointError(source + ": truncated or padded (" + std::to_string(bytes.size()) +
+                          " bytes, the header promises " + std::to_string(kHeader + length + 8) + ")");
+  std::uint64_t sum;
+  std::memcpy(&sum, bytes.data() + kHeader + length, 8);
+  if (sum != fnv1a(bytes.data() + kHeader, length))
+    throw CheckpointError(source + ": checksum mismatch (the file is corrupted); not loaded");
+  Checkpoint c;
+  Reader r{bytes, kHeader, kHeader + length, source};
+  std::int64_t step;
+  r(c.scene_hash);
+  r(c.commit);
+  r(step);
+  visit_simulation(r, c.sim);
+  visit_progress(r, c.progress);
+  visit_cursor(r, c.cursor);
+  if (r.pos != r.end) throw CheckpointError(source + ": malformed payload (bytes left over)");
+  if (step != c.sim.scene.step) throw CheckpointError(source + ": malformed payload (step mismatch)");
+  return c;
+}
+
+void write_checkpoint_file(const std::string& dir, const std::string& bytes) {
+  const std::string path = checkpoint_path(dir), tmp = path + ".tmp";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) throw std::runtime_error("cannot write " + tmp + ": " + std::strerror(errno));
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const std::string why = std::strerror(errno);
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      throw std::runtime_error("cannot write " + tmp + ": " + why + " (disk full?); the previous checkpoint is kept");
+    }
+    done += std::size_t(n);
+  }
+  const bool synced = ::fsync(fd) == 0;
+  ::close(fd);
+  if (!synced || std::rename(tmp.c_str(), path.c_str()) != 0) {
+    ::unlink(tmp.c_str());
+    throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno) + "; the previous checkpoint is kept");
+  }
+}
+
+Checkpoint read_checkpoint_file(const std::string& dir, const std::string& scene_hash) {
+  const std::string path = checkpoint_path(dir);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw CheckpointError("cannot resume from " + dir + ": no " + path +
+                                 " (was the run given [output] checkpoint_every or checkpoint_minutes?)");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  Checkpoint c = parse_checkpoint(ss.str(), path);
+  if (c.scene_hash != scene_hash)
+    throw CheckpointError(path + ": written for another scene (scene hash " + c.scene_hash + ", this scene with its --set options is " +
+                          scene_hash + "); resume with the same scene file and the same --set options");
+  return c;
+}
+
+}  // namespace crumble

@@ -1,0 +1,69 @@
+// Checkpoints (issue 8): the whole state of a run in one file, from which `crumble run SCENE
+// --resume DIR` continues bit for bit as if the run had never stopped.
+//
+// What is stored: every array of the Scene (balls, candidate pairs with their shear springs,
+// ball-wall pairs, bonds with forces, moments and state, bond materials, walls with velocities
+// and the forces of the last step), the Verlet reference positions, the energy ledger, every
+// break so far, the stage under way and its progress (RunProgress, with the stage references and
+// the results of finished stages), and the output cursors (bytes of each CSV file, frames
+// listed). No random number is drawn after the specimen is built, so no generator state is
+// needed: the checkpoint holds the specimen itself.
+//
+// File format, version kCheckpointVersion (little-endian, as the machines crumble runs on):
+//   8 bytes   magic "CRUMBLE\x01"
+//   u32       format version
+//   u64       payload length in bytes
+//   payload   fields in the order of checkpoint.cpp's visit() functions: integers as 8-byte
+//             two's complement, doubles as their 8 IEEE-754 bytes, bools as one byte, strings
+//             and arrays as a u64 count then their elements
+//   u64       FNV-1a 64 of the payload
+// The payload starts with the scene hash (scene file + --set overrides), the crumble commit
+// and the step. A checkpoint is written to DIR/checkpoint.bin.tmp, flushed to disk (fsync) and
+// renamed over DIR/checkpoint.bin, so a kill at any moment leaves the previous one intact.
+#pragma once
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "protocol/stages.hpp"
+
+namespace crumble {
+
+inline constexpr std::uint32_t kCheckpointVersion = 1;
+
+// A checkpoint that cannot be used: truncated, corrupted, from another format or scene.
+struct CheckpointError : std::runtime_error { using std::runtime_error::runtime_error; };
+
+// How far each output file had got at the checkpoint, so a resumed run appends exactly after.
+struct OutputCursor {
+  std::int64_t history_bytes = 0, breaks_bytes = 0, psd_bytes = 0;
+  std::int64_t breaks_written = 0;  // entries of Simulation::breaks already in breaks.csv
+  std::vector<std::pair<double, std::string>> frames, walls;  // .pvd entries (time s, file)
+};
+
+struct Checkpoint {
+  std::string scene_hash;  // of the scene file and its --set overrides
+  std::string commit;      // crumble commit that wrote it (a different one may round differently)
+  Simulation sim;
+  RunProgress progress;
+  OutputCursor cursor;
+};
+
+// Serialises to the format above (header, payload, checksum).
+std::string checkpoint_bytes(const std::string& scene_hash, const std::string& commit,
+                             const Simulation& sim, const RunProgress& progress,
+                             const OutputCursor& cursor);
+// Parses what checkpoint_bytes wrote. Throws CheckpointError naming `source` and what is wrong
+// (bad magic, other version, truncated, checksum mismatch, trailing bytes).
+Checkpoint parse_checkpoint(const std::string& bytes, const std::string& source);
+
+// DIR/checkpoint.bin, written atomically (temporary file, fsync, rename). Throws
+// std::runtime_error naming the path if it cannot be written.
+void write_checkpoint_file(const std::string& dir, const std::string& bytes);
+// Reads and parses DIR/checkpoint.bin; refuses one written for another scene hash.
+Checkpoint read_checkpoint_file(const std::string& dir, const std::string& scene_hash);
+std::string checkpoint_path(const std::string& dir);
+
+}  // namespace crumble

@@ -1,0 +1,192 @@
+// Checkpoints (issue 8): a run stopped at step k and continued from its checkpoint ends in the
+// same state, bit for bit, as the run that never stopped, and writes the same rows; a truncated,
+// corrupted, foreign or other-version checkpoint is refused with a message, never loaded.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "engine/scene_build.hpp"
+#include "io/checkpoint.hpp"
+#include "support/scene_builders.hpp"
+
+using namespace crumble;
+
+namespace {
+
+// The rows and breaks a run produced, and the checkpoints it took at the steps asked for.
+struct Recorded {
+  std::vector<Row> rows;
+  std::vector<std::string> checkpoints;
+  std::uint64_t hash = 0;
+  std::size_t breaks = 0;
+  std::int64_t last_break_step = -1;
+  std::int64_t steps = 0;
+  std::vector<std::pair<std::int64_t, std::size_t>> stage_changes;  // (first step, stage index)
+};
+
+Recorded run(const SceneSpec& spec, Simulation sim, RunProgress from, const std::vector<std::int64_t>& at) {
+  Recorded r;
+  RunHooks hooks;
+  hooks.row = [&](const Simulation&, const Row& row) { r.rows.push_back(row); };
+  hooks.checkpoint = [&](const Simulation& s, const RunProgress& p, bool, double) {
+    for (std::int64_t step : at)
+      if (s.scene.step == step) r.checkpoints.push_back(checkpoint_bytes("scene", "commit", s, p, {}));
+    if (r.stage_changes.empty() || r.stage_changes.back().second != p.stage)
+      r.stage_changes.emplace_back(s.scene.step, p.stage);
+  };
+  run_stages(sim, spec, hooks, std::move(from));
+  r.hash = state_hash(sim.scene);
+  r.breaks = sim.breaks.size();
+  r.last_break_step = sim.breaks.empty() ? -1 : sim.breaks.back().step;
+  r.steps = sim.scene.step;
+  return r;
+}
+
+// Every field of a row, compared bit for bit (the ledger too).
+void expect_same_row(const Row& a, const Row& b) {
+  EXPECT_EQ(a.step, b.step);
+  EXPECT_EQ(a.stage, b.stage);
+  const double fa[] = {a.time, a.axial_strain, a.volumetric_strain, a.sigma_1, a.sigma_3, a.q, a.p,
+                       a.bond_broken_ratio, a.breakage_index, a.E.boundary, a.E.friction,
+                       a.E.kinetic, a.E.damping, a.E.bond_released, a.E.strain, a.E.bond, a.E.residual()};
+  const double fb[] = {b.time, b.axial_strain, b.volumetric_strain, b.sigma_1, b.sigma_3, b.q, b.p,
+                       b.bond_broken_ratio, b.breakage_index, b.E.boundary, b.E.friction,
+                       b.E.kinetic, b.E.damping, b.E.bond_released, b.E.strain, b.E.bond, b.E.residual()};
+  EXPECT_EQ(0, std::memcmp(fa, fb, sizeof fa)) << "row at step " << a.step;
+  EXPECT_EQ(a.bonds_intact, b.bonds_intact);
+  EXPECT_EQ(a.fragments, b.fragments);
+}
+
+// Continues from each checkpoint of `straight` (taken at the steps `at`) and checks the
+// continuation against the straight run.
+void check_resume(const SceneSpec& spec, const Recorded& straight, const std::vector<std::int64_t>& at) {
+  ASSERT_EQ(straight.checkpoints.size(), at.size()) << "a checkpoint step was never reached";
+  for (std::size_t c = 0; c < at.size(); ++c) {
+    Checkpoint ck = parse_checkpoint(straight.checkpoints[c], "<memory>");
+    EXPECT_EQ(ck.sim.scene.step, at[c]);
+    // The parsed state writes the same bytes again: nothing is lost on the way.
+    EXPECT_EQ(checkpoint_bytes("scene", "commit", ck.sim, ck.progress, {}), straight.checkpoints[c]);
+    const Recorded resumed = run(spec, std::move(ck.sim), std::move(ck.progress), {});
+    EXPECT_EQ(resumed.hash, straight.hash) << "resumed at step " << at[c];
+    EXPECT_EQ(resumed.steps, straight.steps);
+    EXPECT_EQ(resumed.breaks, straight.breaks);
+    // The continuation writes exactly the straight run's rows after the checkpoint (a row
+    // reports the step before scene.step, so those of steps >= the checkpoint's are still due).
+    std::size_t first = 0;
+    while (first < straight.rows.size() && straight.rows[first].step < at[c]) ++first;
+    ASSERT_EQ(straight.rows.size() - first, resumed.rows.size());
+    for (std::size_t k = 0; k < resumed.rows.size(); ++k) expect_same_row(straight.rows[first + k], resumed.rows[k]);
+  }
+}
+
+// 8 agglomerates at 1 MPa: isotropic compression with unbreakable bonds, then shearing that
+// breaks bonds, with stage friction.
+SceneSpec crushing_spec() {
+  SceneSpec s = test::small_specimen_spec(8, 7.3e-3, true, 5);
+  StageSpec iso;
+  iso.name = "isotropic";
+  iso.kind = StageKind::isotropic;
+  iso.confining_stress = 1.0e6;
+  iso.friction = 0.01;
+  iso.unbreakable_bonds = true;
+  iso.unbalanced_ratio = 1e-2;  // a looser equilibrium than the paper's: a shorter test
+  StageSpec shear;
+  shear.name = "shear";
+  shear.kind = StageKind::triaxial;
+  shear.confining_stress = 1.0e6;
+  shear.friction = 0.6;
+  shear.platen_velocity = 0.2;  // m/s: fast, so that bonds break within a short test
+  shear.axial_strain = 0.03;
+  s.stages = {iso, shear};
+  s.output.history_every = 250;
+  s.output.psd_at_strain = {0.0, 0.01, 0.02};
+  return s;
+}
+
+}  // namespace
+
+TEST(Checkpoint, FreeFrictionalGasResumesBitForBit) {
+  // 216 frictional, damped balls colliding in a closed box: contacts form, slip and open.
+  const SceneSpec spec = test::gas_in_box(6, 1e-3, 0.5, 0.4, 0.1, 2e-6, 3000);
+  const std::vector<std::int64_t> at{1, 777, 2048, 3000};
+  check_resume(spec, run(spec, build_simulation(spec), {}, at), at);
+}
+
+TEST(Checkpoint, CrushingTriaxialResumesBitForBit) {
+  const SceneSpec spec = crushing_spec();
+  // Checkpoints every 2000 steps of the straight run; the continuations start inside the
+  // isotropic stage, at the first checkpoint of shearing and in the middle of shearing.
+  std::vector<std::int64_t> every;
+  for (std::int64_t k = 2000; k < 400000; k += 2000) every.push_back(k);
+  Recorded straight = run(spec, build_simulation(spec), {}, every);
+  ASSERT_EQ(straight.stage_changes.size(), 2u);
+  const std::int64_t shear_start = straight.stage_changes[1].first;
+  ASSERT_GT(straight.breaks, 0u) << "the test needs bonds to break during shearing";
+  // The first checkpoint at or after `step`.
+  auto first_from = [&](std::int64_t step) {
+    std::size_t c = 0;
+    while (c < every.size() && every[c] < step) ++c;
+    return c;
+  };
+  const std::size_t picks[3] = {first_from(shear_start / 2), first_from(shear_start),
+                                first_from((shear_start + straight.steps) / 2)};
+  std::vector<std::int64_t> at;
+  std::vector<std::string> kept;
+  for (std::size_t c : picks) {
+    ASSERT_LT(c, straight.checkpoints.size());
+    at.push_back(every[c]);
+    kept.push_back(straight.checkpoints[c]);
+  }
+  ASSERT_GT(straight.last_break_step, at[2]) << "bonds should still break after the last resume point";
+  ASSERT_EQ(at.size(), 3u);
+  std::printf("shearing starts at step %lld and ends at %lld, %zu bonds broke; resuming at %lld, %lld, %lld\n",
+              (long long)shear_start, (long long)straight.steps, straight.breaks, (long long)at[0],
+              (long long)at[1], (long long)at[2]);
+  straight.checkpoints = kept;
+  check_resume(spec, straight, at);
+}
+
+TEST(Checkpoint, RefusesDamagedForeignAndOtherVersionFiles) {
+  SceneSpec spec = test::gas_in_box(3, 1e-3, 0.5, 0.4, 0.1, 2e-6, 50);
+  const Recorded r = run(spec, build_simulation(spec), {}, {50});
+  ASSERT_EQ(r.checkpoints.size(), 1u);
+  const std::string good = r.checkpoints[0];
+  auto refused = [](const std::string& bytes, const char* expected) {
+    try {
+      parse_checkpoint(bytes, "ck.bin");
+    } catch (const CheckpointError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("ck.bin"), std::string::npos) << e.what();
+      return;
+    }
+    ADD_FAILURE() << "accepted a bad checkpoint (expected: " << expected << ")";
+  };
+  for (std::size_t cut : {std::size_t(0), std::size_t(5), std::size_t(30), good.size() / 2, good.size() - 1})
+    refused(good.substr(0, cut), cut < 20 ? "not a crumble checkpoint" : "truncated");
+  for (std::size_t at : {std::size_t(25), good.size() / 3, good.size() - 9}) {
+    std::string bad = good;
+    bad[at] ^= 0x10;  // one flipped bit in the payload
+    refused(bad, "checksum mismatch");
+  }
+  std::string other = good;
+  other[8] = char(kCheckpointVersion + 1);
+  refused(other, "format version");
+  refused(good + "x", "truncated or padded");
+
+  // Through the file: written atomically, refused for another scene hash.
+  const std::string dir = std::string(CRUMBLE_BINARY_DIR) + "/test_checkpoint_dir";
+  std::filesystem::create_directories(dir);
+  write_checkpoint_file(dir, checkpoint_bytes("hash-a", "commit", build_simulation(spec), {}, {}));
+  EXPECT_FALSE(std::filesystem::exists(checkpoint_path(dir) + ".tmp"));
+  EXPECT_NO_THROW(read_checkpoint_file(dir, "hash-a"));
+  try {
+    read_checkpoint_file(dir, "hash-b");
+    ADD_FAILURE() << "accepted a checkpoint of another scene";
+  } catch (const CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("another scene"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
+}
