@@ -43,4 +43,15 @@ wait $pid; code=$?
 [ $code -eq 130 ] || fail "SIGTERM gave exit $code"
 grep -q '"status": "interrupted' "$work/sig/summary.json" || fail "summary does not say interrupted"
 awk -F, 'NR > 1 && NF != 26 { bad = 1 } END { exit bad }' "$work/sig/history.csv" || fail "incomplete history row"
+# Disk full part-way (/dev/full answers every write with ENOSPC): the first checkpoint cannot be
+# written, the run stops with exit 4 and a message naming the file, and the rows written before
+# stay complete and the summary says why it failed.
+mkdir -p "$work/full"
+ln -s /dev/full "$work/full/checkpoint.bin.tmp"
+"$crumble" run "$src/scenes/small_triaxial.toml" --out "$work/full" --set output.checkpoint_every=1000 > "$work/full.log" 2>&1; code=$?
+[ $code -eq 4 ] || fail "disk full gave exit $code"
+grep -q "checkpoint.bin.tmp.*No space left" "$work/full.log" || fail "disk-full message does not name the file and the cause"
+grep -q '"status": "failed: cannot write' "$work/full/summary.json" || fail "summary does not say the write failed"
+[ "$(wc -l < "$work/full/history.csv")" -eq 3 ] || fail "history should hold its header and the rows of steps 500 and 1000"
+awk -F, 'NR > 1 && NF != 26 { bad = 1 } END { exit bad }' "$work/full/history.csv" || fail "incomplete history row after disk full"
 echo "cli: all checks passed"
