@@ -287,6 +287,7 @@ int cmd_analyze(const std::string& path, double density) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // the plan reaches a log file before the run starts
   CLI::App app{"crumble: a reference DEM engine for crushable granular materials"};
   app.require_subcommand(1);
   std::string scene, out, frame, resume;
