@@ -26,6 +26,7 @@ if(CRUMBLE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+include(cmake/fuzz.cmake)  # option CRUMBLE_FUZZ: the libFuzzer target (clang)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)

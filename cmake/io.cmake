@@ -6,4 +6,6 @@ target_link_libraries(crumble_io PUBLIC crumble_core PRIVATE tomlplusplus::tomlp
 if(CRUMBLE_TESTS)
   crumble_test(test_scene_toml SOURCES tests/io/test_scene_toml.cpp LIBS crumble_io)
   crumble_test(test_import SOURCES tests/io/test_import.cpp LIBS crumble_io)
+  # Degenerate scenes (issue 8): refused by the reader or build_simulation, or run as physics says.
+  crumble_test(test_edge_cases SOURCES tests/io/test_edge_cases.cpp LIBS crumble_engine crumble_io)
 endif()

@@ -1,9 +1,11 @@
 #!/bin/sh
 # The property, reader and analytic tests built with AddressSanitizer and
 # UndefinedBehaviorSanitizer (build-asan/); any report fails them. About 4 minutes on 2 cores.
+# Then the scene reader's fuzzer (tools/test-fuzz.sh, build-fuzz/, 60 s of fuzzing).
 set -e
 tests="test_contact_linear test_bond_parallel test_fragments test_specimen test_analytic test_bond_cases test_scene_toml test_import test_determinism"
 cmake -S . -B build-asan -G Ninja -DCRUMBLE_VTK=OFF -DCRUMBLE_SANITIZE=ON > /dev/null
 cmake --build build-asan --target $tests
 regex=$(echo $tests | sed 's/ /|/g')
 ctest --test-dir build-asan --output-on-failure -j2 -R "^($regex)\$"
+tools/test-fuzz.sh

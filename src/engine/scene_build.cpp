@@ -1,8 +1,11 @@
 #include "engine/scene_build.hpp"
 
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <numeric>
 
+#include "io/scene_toml.hpp"
 #include "specimen/specimen.hpp"
 
 namespace crumble {
@@ -37,6 +40,35 @@ void add_ball(Scene& s, const MaterialSpec& m, const Vec3& x, double r, Index ag
   s.mu.push_back(m.friction);
   s.fixed.push_back(0);
   s.agglomerate.push_back(agglomerate);
+}
+
+std::string g(double x) {  // a few significant digits, for messages
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", x);
+  return buf;
+}
+
+// The time step against the scene: finite (it is not when every ball is fixed and run.dt is
+// absent: no ball's stiffness and mass bound it), and no free stage shorter than one step
+// (it would run one step of dt, longer than asked) or longer than an int64 count of steps.
+// Messages as the reader's: "FILE:LINE: key 'KEY': PROBLEM; allowed: ALLOWED".
+void check_time_step(const SceneSpec& spec, double dt) {
+  const std::string source = spec.run.dt ? "run.dt" : "dt_safety x the critical time step";
+  if (!std::isfinite(dt))
+    throw SceneError(spec.path + ": key 'run.dt': required key is missing: every ball is fixed, so no critical "
+                     "time step bounds the time step; allowed: run.dt, a time step in s (> 0)");
+  for (const StageSpec& st : spec.stages) {
+    if (!st.duration) continue;
+    const double n = *st.duration / dt;  // steps
+    const std::string at = spec.path + ":" + std::to_string(st.line) + ": key 'stage." + st.name + ".duration': ";
+    const std::string allowed = "; allowed: a duration from one time step (" + g(dt) + " s) to 9.2e18 steps, or steps = N";
+    if (n < 1.0)
+      throw SceneError(at + g(*st.duration) + " s is shorter than one time step, dt = " + g(dt) + " s (" + source +
+                       ")" + allowed);
+    if (!(n < 9.2e18))  // below INT64_MAX, so llround is defined
+      throw SceneError(at + g(*st.duration) + " s is " + g(n) + " steps of dt = " + g(dt) + " s (" + source +
+                       "), more than a step count holds" + allowed);
+  }
 }
 
 void add_bond(Scene& s, const SceneSpec& spec, Index i, Index j, int material) {
@@ -114,6 +146,7 @@ Simulation build_simulation(const SceneSpec& spec, BuildReport* report) {
   sim.verlet.skin = spec.run.neighbor_skin * mean_r;
   update_neighbors(sim, true);
   s.dt = spec.run.dt ? *spec.run.dt : spec.run.dt_safety * critical_time_step(s);
+  check_time_step(spec, s.dt);
   rep.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (report) *report = rep;
   return sim;

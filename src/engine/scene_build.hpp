@@ -19,6 +19,9 @@ struct BuildReport {
   double build_seconds = 0.0;
 };
 
+// Throws SceneError (io/scene_toml.hpp) for what only the built scene tells: a time step that
+// is not finite (every ball fixed and no run.dt), or a free stage's duration below one time
+// step or above an int64 count of steps.
 Simulation build_simulation(const SceneSpec& spec, BuildReport* report = nullptr);
 
 // True if the walls are the six box walls of [specimen], in the order x-, x+, y-, y+, z-, z+

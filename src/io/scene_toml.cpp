@@ -14,6 +14,8 @@
 #include <string_view>
 #include <utility>
 
+#include <unistd.h>
+
 #include "io/csv_import.hpp"
 #include "io/toml_access.hpp"
 
@@ -28,6 +30,7 @@ const Keys kTopKeys = {"run",      "material", "bond_material", "ball",   "bond"
 const Keys kNamedArrays = {"material", "bond_material", "ball", "bond", "wall", "stage"};
 const Keys kBallKeys = {"material", "position", "radius", "velocity",
                         "angular_velocity", "fixed", "force", "moment"};
+const Keys kWallKeys = {"name", "point", "normal", "velocity", "kn", "ks", "friction"};
 const Keys kStageKeys = {"name", "kind", "duration", "steps", "confining_stress", "friction",
                          "intra_friction", "stress_tolerance", "unbalanced_ratio", "max_steps",
                          "platen_velocity", "axial_strain", "servo_gain", "servo_max_speed",
@@ -46,7 +49,9 @@ bool is_named_array(std::string_view k) {
 
 class SceneReader {
  public:
-  explicit SceneReader(const std::string& file) : file_(file) { spec_.path = file; }
+  SceneReader(const std::string& file, std::uint64_t memory_limit) : file_(file), memory_limit_(memory_limit) {
+    spec_.path = file;
+  }
 
   SceneSpec read(const toml::table& root_table) {
     const Section root(root_table, file_, kTopKeys, "");
@@ -71,6 +76,7 @@ class SceneReader {
     read_bonds(root);
     read_import(root);
     read_walls(root);
+    check_wall_sides(root);
     read_specimen(root);
     read_stages(root);
     read_output(root.sub_table("output"));
@@ -125,6 +131,9 @@ class SceneReader {
 
   void read_balls(const Section& root) {
     const auto balls = root.table_array("ball");
+    if (!balls.empty())
+      check_memory(*root.find("ball"), "ball", balls.size(), root.table_array("bond").size(),
+                   std::to_string(balls.size()) + " [[ball]] entries");
     for (std::size_t k = 0; k < balls.size(); ++k) {
       const Section s(*balls[k], file_, kBallKeys, "ball", int(k));
       BallSpec b;
@@ -152,6 +161,12 @@ class SceneReader {
     if (!o) return;
     const double r_min = std::min(spec_.balls[o->i].radius, spec_.balls[o->j].radius);
     const Section s(*tables[o->j], file_, kBallKeys, "ball", int(o->j));
+    if (spec_.balls[o->i].position == spec_.balls[o->j].position)
+      s.fail_at(*s.find("position"), "position",
+                "the same centre as ball " + std::to_string(o->i) + " (line " +
+                    std::to_string(spec_.balls[o->i].line) +
+                    "): their contact normal d/|d| is undefined",
+                "distinct centres, two balls overlapping by at most 10% of the smaller radius");
     s.fail_at(*s.find("position"), "position",
               "overlaps ball " + std::to_string(o->i) + " by " + short_text(o->overlap) + " m, " +
                   short_text(100 * o->overlap / r_min) + "% of the smaller radius",
@@ -174,6 +189,9 @@ class SceneReader {
       im.bond_material = s.lookup("bond_material", spec_.bond_materials, "bond_material");
       spec_.bonds = read_bonds_csv(im.bonds, spec_.balls.size(), im.bond_material);
     }
+    check_memory(*root.find("import"), "import", spec_.balls.size(), spec_.bonds.size(),
+                 "the imported " + std::to_string(spec_.balls.size()) + " balls and " +
+                     std::to_string(spec_.bonds.size()) + " bonds");
     spec_.import = im;
   }
 
@@ -208,16 +226,19 @@ class SceneReader {
   void read_walls(const Section& root) {
     const auto walls = root.table_array("wall");
     for (std::size_t k = 0; k < walls.size(); ++k) {
-      const Section s(*walls[k], file_, {"name", "point", "normal", "velocity", "kn", "ks", "friction"},
-                      "wall", int(k));
+      const Section s(*walls[k], file_, kWallKeys, "wall", int(k));
       WallSpec w;
       w.name = s.name(spec_.walls, false).value_or("");
       w.point = s.vec3("point");
       w.normal = s.vec3("normal");
+      // Scaled by its largest component first, so that neither squaring 1e200 overflows nor
+      // squaring 1e-200 underflows: the length of the scaled vector is in [1, sqrt(3)].
+      const double big = std::max({std::abs(w.normal[0]), std::abs(w.normal[1]), std::abs(w.normal[2])});
+      if (!(big > 0))
+        s.fail_at(*s.find("normal"), "normal", "zero-length normal", "a nonzero vector (it is normalised)");
+      for (double& c : w.normal) c /= big;
       const double length =
           std::sqrt(w.normal[0] * w.normal[0] + w.normal[1] * w.normal[1] + w.normal[2] * w.normal[2]);
-      if (!(length > 0))
-        s.fail_at(*s.find("normal"), "normal", "zero-length normal", "a nonzero vector (it is normalised)");
       for (double& c : w.normal) c /= length;
       w.velocity = s.vec3("velocity", Array3{});
       w.kn = s.number("kn", kPositive);
@@ -249,6 +270,12 @@ class SceneReader {
     sp.ball_material = s.lookup("ball_material", spec_.materials, "material");
     sp.bond_material = s.lookup("bond_material", spec_.bond_materials, "bond_material");
     sp.removed_fraction = s.number("removed_fraction", kLowerUnit, sp.removed_fraction);
+    // SPEC 4: each agglomerate is at most the template's 57 balls and 228 bonds.
+    const std::uint64_t n = std::uint64_t(sp.agglomerates), per = run_memory_bytes(57, 228);
+    check_memory(*s.find("agglomerates"), "specimen.agglomerates", 57 * n, 228 * n,
+                 std::to_string(n) + " agglomerates (up to " + std::to_string(57 * n) + " balls and " +
+                     std::to_string(228 * n) + " bonds)",
+                 ": at most " + std::to_string(memory_limit_ / per) + " agglomerates here");
     spec_.specimen = sp;
     if (!tw)
       fail(s.at(), "walls", "required key is missing: [specimen] needs [walls]",
@@ -286,7 +313,10 @@ class SceneReader {
 
   void read_stages(const Section& root) {
     const auto stages = root.table_array("stage");
-    if (stages.empty()) root.fail_missing("stage", "at least one [[stage]] with name and kind");
+    const std::string one_stage = "at least one [[stage]] with name and kind";
+    if (const toml::node* n = root.find("stage"); n && stages.empty())
+      root.fail_at(*n, "stage", "an empty array: no stage to run", one_stage);
+    if (stages.empty()) root.fail_missing("stage", one_stage);
     for (std::size_t k = 0; k < stages.size(); ++k) {
       // The keys of the stage's kind; with an invalid kind, all stage keys (the kind is refused below).
       const auto* kind_node = stages[k]->get_as<std::string>("kind");
@@ -332,6 +362,70 @@ class SceneReader {
     }
   }
 
+  // Refuses a scene whose run needs more than memory_limit_ bytes (run_memory_bytes for
+  // `balls` and `bonds`), before any storage of that size exists. `what` names the counts,
+  // `allowed` adds what would fit.
+  void check_memory(const toml::node& n, const std::string& key, std::uint64_t balls, std::uint64_t bonds,
+                    const std::string& what, const std::string& allowed = "") const {
+    const std::uint64_t need = run_memory_bytes(balls, bonds);
+    if (need <= memory_limit_) return;
+    fail(where(n, file_), key,
+         what + " need about " + bytes_text(need) + " of memory, more than the " + bytes_text(memory_limit_) +
+             " available",
+         "a run within the " + bytes_text(memory_limit_) + " of memory" + allowed);
+  }
+
+  // "12.3 GiB"
+  static std::string bytes_text(std::uint64_t b) {
+    const char* units[] = {"B", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
+    double x = double(b);
+    int u = 0;
+    while (x >= 1024 && u < 6) x /= 1024, ++u;
+    return short_text(x) + " " + units[u];
+  }
+
+  // Walls are rigid planes with an inward unit normal (SPEC 2): a ball behind a
+  // wall, or overlapping it by more than 10% of its radius (the limit between balls), would be
+  // shot back by a huge contact force at the first step. A wall with every ball behind it has
+  // its normal the wrong way round and is reported at its normal; otherwise the first ball (by
+  // index) too deep is reported at its position ([[ball]]) or CSV line ([import]).
+  void check_wall_sides(const Section& root) const {
+    const auto ball_tables = root.table_array("ball");
+    const auto wall_tables = root.table_array("wall");
+    for (std::size_t k = 0; k < spec_.walls.size(); ++k) {
+      const WallSpec& w = spec_.walls[k];
+      const Section ws(*wall_tables[k], file_, kWallKeys, "wall", int(k));
+      std::size_t behind = 0;
+      std::optional<std::size_t> deep;  // the first ball too deep
+      double deep_d = 0;                // m, its centre's signed distance from the plane
+      for (std::size_t i = 0; i < spec_.balls.size(); ++i) {
+        const BallSpec& b = spec_.balls[i];
+        double d = 0;  // m, positive in front of the wall
+        for (int e = 0; e < 3; ++e) d += (b.position[e] - w.point[e]) * w.normal[e];
+        if (d < 0) ++behind;
+        if (!deep && d - b.radius < -0.1 * b.radius) deep = i, deep_d = d;
+      }
+      if (!deep) continue;
+      if (behind == spec_.balls.size())
+        ws.fail_at(*ws.find("normal"), "normal",
+                   "all " + std::to_string(behind) + " balls are behind the wall: its normal points out of the specimen",
+                   "the inward normal, pointing from the wall towards the balls");
+      const BallSpec& b = spec_.balls[*deep];
+      const std::string wall = "wall " + (w.name.empty() ? std::to_string(k) : "'" + w.name + "'") + " (" +
+                               where(*wall_tables[k], file_) + ")";
+      const std::string problem =
+          deep_d < 0 ? "the centre is " + short_text(-deep_d) + " m behind " + wall + ", outside the space the walls bound"
+                     : "overlaps " + wall + " by " + short_text(b.radius - deep_d) + " m, " +
+                           short_text(100 * (b.radius - deep_d) / b.radius) + "% of the radius";
+      const std::string allowed = "a centre in front of every wall, overlapping it by at most 10% of the radius";
+      if (spec_.import)
+        throw SceneError(spec_.import->balls + ":" + std::to_string(b.line) + ": columns 'x', 'y', 'z', 'r': ball " +
+                         std::to_string(*deep) + ": " + problem + "; allowed: " + allowed);
+      const Section bs(*ball_tables[*deep], file_, kBallKeys, "ball", int(*deep));
+      bs.fail_at(*bs.find("position"), "position", problem, allowed);
+    }
+  }
+
   void read_output(const toml::table* t) {
     if (!t) return;
     const Section s(*t, file_, {"history_every", "frames_every", "frames_every_strain", "psd_at_strain",
@@ -352,6 +446,7 @@ class SceneReader {
   }
 
   const std::string& file_;
+  std::uint64_t memory_limit_;  // bytes
   SceneSpec spec_;
 };
 
@@ -421,8 +516,25 @@ void apply_override(toml::table& root, const std::string& arg) {
 
 }  // namespace
 
+std::uint64_t physical_memory_bytes() {
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+  return pages > 0 && page > 0 ? std::uint64_t(pages) * std::uint64_t(page) : UINT64_MAX;
+}
+
+std::uint64_t run_memory_bytes(std::uint64_t balls, std::uint64_t bonds) {
+  // Per ball: the Scene's arrays (~300 B), its candidate pairs and wall pairs within the
+  // Verlet skin (~100 B each), the neighbour grid and the SceneSpec's copy; per bond: Bond and
+  // its state. test_edge_cases measures ~830 B per ball in a dense gas and ~200 B per bond in
+  // a specimen; these round up to about twice that, so the estimate stays an upper bound.
+  constexpr std::uint64_t kPerBall = 2048, kPerBond = 256;  // bytes
+  const std::uint64_t cap = UINT64_MAX / 2;  // saturate instead of wrapping
+  const std::uint64_t a = balls > cap / kPerBall ? cap : balls * kPerBall;
+  const std::uint64_t b = bonds > cap / kPerBond ? cap : bonds * kPerBond;
+  return a + b;
+}
+
 SceneSpec read_scene_text(const std::string& text, const std::string& path,
-                          const std::vector<std::string>& overrides) {
+                          const std::vector<std::string>& overrides, std::uint64_t memory_limit) {
   toml::table root;
   try {
     root = toml::parse(std::string_view(text), std::string_view(path));
@@ -432,7 +544,7 @@ SceneSpec read_scene_text(const std::string& text, const std::string& path,
                      ": TOML syntax error: " + std::string(e.description()));
   }
   for (const std::string& o : overrides) apply_override(root, o);
-  return SceneReader(path).read(root);
+  return SceneReader(path, memory_limit).read(root);
 }
 
 SceneSpec read_scene(const std::string& path, const std::vector<std::string>& overrides) {

@@ -319,6 +319,22 @@ TEST(SceneToml, ReferencesAndGeometry) {
   expect_error(l, at(n), "material[1].name", {"duplicate name 'glass'"});
 }
 
+// Regression (issue 8): a normal whose squared length overflows (1e200) was normalised to
+// [0, 0, 0], and one whose squared length underflows (1e-200) was refused as zero-length.
+// Each is scaled to a unit vector along its direction.
+TEST(SceneToml, WallNormalsOfExtremeMagnitude) {
+  for (const std::string big : {"1.0e200", "1.0e-200", "5e-324", "1.7976931348623157e308"}) {
+    Lines l = ball_scene();
+    replace(l, "normal = [0.0, 2.0, 0.0]", "normal = [0.0, " + big + ", 0.0]");
+    EXPECT_EQ(read_scene_text(text_of(l), "t.toml").walls[0].normal, (Array3{0.0, 1.0, 0.0})) << big;
+    replace(l, "normal = [0.0, " + big + ", 0.0]", "normal = [" + big + ", " + big + ", 0.0]");
+    replace(l, "point = [0.0, -1.0e-3, 0.0]", "point = [0.0, -1.0, 0.0]");  // clear of the tilted plane
+    const Array3 n = read_scene_text(text_of(l), "t.toml").walls[0].normal;
+    EXPECT_EQ(n[0], n[1]) << big;
+    EXPECT_NEAR(n[0], std::sqrt(0.5), 2e-16) << big;  // 1/sqrt(2) to one ulp (1.1e-16)
+  }
+}
+
 TEST(SceneToml, Bonds) {
   Lines l = ball_scene();
   int n = replace(l, "balls = [0, 1]", "balls = [1, 1]");
@@ -516,7 +532,8 @@ RC_GTEST_PROP(SceneToml, OverlapCheckMatchesBruteForce, ()) {
   try {
     read_scene_text(text, "p.toml");
   } catch (const SceneError& e) {
-    refused = std::string(e.what()).find("overlaps ball") != std::string::npos;
+    const std::string m = e.what();  // coincident centres have their own message
+    refused = m.find("overlaps ball") != std::string::npos || m.find("the same centre as ball") != std::string::npos;
   }
   RC_CLASSIFY(overlapping);
   RC_ASSERT(refused == overlapping);

@@ -1,0 +1,16 @@
+# fuzz: the libFuzzer target over the scene reader and --set (issue 8), tests/fuzz. Built only
+# with -DCRUMBLE_FUZZ=ON and clang; tools/test-fuzz.sh configures build-fuzz/ so and runs it.
+# Included before the libraries are defined, so every library the target links is compiled
+# with the fuzzer's coverage instrumentation and AddressSanitizer + UndefinedBehaviorSanitizer.
+option(CRUMBLE_FUZZ "Build the libFuzzer target fuzz_scene (clang only)" OFF)
+if(CRUMBLE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CRUMBLE_FUZZ needs clang: -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  add_executable(fuzz_scene tests/fuzz/fuzz_scene.cpp)
+  target_link_libraries(fuzz_scene PRIVATE crumble_io)
+  target_link_options(fuzz_scene PRIVATE -fsanitize=fuzzer)
+endif()
