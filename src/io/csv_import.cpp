@@ -52,7 +52,14 @@ class CsvReader {
     if (!std::filesystem::is_regular_file(path_, ec)) throw SceneError(path_ + ": not a readable file");
     std::ifstream in(path_, std::ios::binary | std::ios::ate);
     if (!in) throw SceneError(path_ + ": cannot open the file");
-    text_.resize(std::size_t(in.tellg()));
+    const std::streamoff size = in.tellg();
+    // 4 GiB of CSV is over 50 million balls, beyond what the memory check lets a run hold;
+    // a larger "file" (/proc/kcore) is refused before anything is allocated.
+    constexpr std::streamoff kMaxBytes = std::streamoff(1) << 32;
+    if (size < 0 || size > kMaxBytes)
+      throw SceneError(path_ + ": " + (size < 0 ? std::string("cannot tell its size") : std::to_string(size) + " bytes") +
+                       "; allowed: a CSV file of at most 4 GiB");
+    text_.resize(std::size_t(size));
     in.seekg(0);
     in.read(text_.data(), std::streamsize(text_.size()));
     if (!in) throw SceneError(path_ + ": read error");

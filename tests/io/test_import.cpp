@@ -290,6 +290,18 @@ TEST(Import, SceneLevelErrors) {
         {"given together with [[bond]] entries"});
   check(kBonded, "[specimen]\nbox = [0.01, 0.01, 0.01]\n", import_line(), "import",
         {"given together with [specimen]"});
+  // A "file" far larger than any packing (a sparse 5 GiB file, as /proc/kcore would be) is
+  // refused before it is read.
+  d.write("huge.csv", "");
+  std::filesystem::resize_file(d.path / "huge.csv", std::uintmax_t(5) << 30);
+  try {
+    read_scene(d.write("scene.toml", scene_text({"balls = \"huge.csv\"", "material = \"glass\""})), {});
+    ADD_FAILURE() << "a 5 GiB CSV file was accepted";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("at most 4 GiB"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("huge.csv"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(d.path / "huge.csv");
   // --set reaches [import] like any table; its path is resolved the same way.
   const std::string scene =
       d.write("scene.toml", scene_text({"balls = \"nothere.csv\"", "material = \"glass\""}));
