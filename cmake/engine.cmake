@@ -39,3 +39,7 @@ endif()
 add_executable(stability validation/bench/stability.cpp)
 target_link_libraries(stability PRIVATE crumble_engine)
 target_include_directories(stability PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+
+if(CRUMBLE_TESTS)
+  crumble_test(test_ledger_order SOURCES tests/property/test_ledger_order.cpp LIBS crumble_engine)
+endif()

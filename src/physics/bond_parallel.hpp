@@ -124,14 +124,31 @@ inline double bond_energy(const BondParams& p, const BondState& s) {
   s.Mbs = rotate_onto_plane(s.Mbs, s.n, n, twist);
   s.n = n;
 
-  // Relative motion over the step (SPEC 3): contact-point velocity of j w.r.t. i, m/s.
-  const Vec3 V = (k.vj + k.wj.cross(rj)) - (k.vi + k.wi.cross(ri));
-  const double Vn = V.dot(n);
-  const double dUn = Vn * dt;            // m, opening positive
-  const Vec3 dUs = (V - Vn * n) * dt;    // m, sliding of j in the plane
+  // Relative motion over the step (SPEC 3), resolved on the frame at the middle of the step:
+  // v(n-1/2) dt moved the balls between the frames of steps n-1 and n, and leapfrog gives the
+  // mid-step centre line exactly, d_mid = (d(n) + d(n-1))/2 = d - dt/2 (vj - vi). Resolved on
+  // the end-of-step frame instead, a rigidly turning bond opens by L (w dt)^2 / 2 per step, the
+  // lever arms are half an increment long and the increment misses half the twist: each leaves
+  // the ledger's trapezoidal work and the stored energy apart at first order in dt (measured,
+  // tests/property/test_ledger_order.cpp). xc_mid - xi = ((Ri - Rj) n_mid + d_mid)/2.
+  const Vec3 d_mid = d - (0.5 * dt) * (k.vj - k.vi);       // m
+  const Vec3 n_mid = d_mid * (1.0 / d_mid.norm());          // the projection normal
+  const Vec3 ri_mid = 0.5 * ((k.Ri - k.Rj) * n_mid + d_mid);  // m, arm of i at mid-step
+  const Vec3 rj_mid = ri_mid - d_mid;                       // m, arm of j at mid-step
+  const Vec3 V = (k.vj + k.wj.cross(rj_mid)) - (k.vi + k.wi.cross(ri_mid));  // m/s
+  const double Vn = V.dot(n_mid);
+  const double dUn = Vn * dt;              // m, opening positive
   const Vec3 dTheta = (k.wj - k.wi) * dt;  // rad, relative rotation of j
-  const double dTn = dTheta.dot(n);      // rad, twist
-  const Vec3 dTs = dTheta - dTn * n;     // rad, bending
+  const double dTn = dTheta.dot(n_mid);    // rad, twist
+  // Sliding and bending lie in the mid plane; carried onto the end plane like the stored
+  // vectors: the second half of the twist, then the half tilt by projection (both exact to
+  // first order in the turn, which is all second order in the ledger needs).
+  auto onto_end_plane = [&](const Vec3& u_mid) {
+    const Vec3 u = u_mid + (0.5 * twist) * n.cross(u_mid);
+    return Vec3(u - n * n.dot(u));
+  };
+  const Vec3 dUs = onto_end_plane((V - Vn * n_mid) * dt);  // m, sliding of j
+  const Vec3 dTs = onto_end_plane(dTheta - dTn * n_mid);   // rad, bending
 
   // Increments (SPEC 3): each resists its own motion.
   s.Fbn += (p.kn_bar * s.A) * dUn;

@@ -59,9 +59,17 @@ inline LinearLawResult linear_contact_law(const LinearContactParams& p, double U
 // The stored state's update shared by ball-ball and ball-wall contacts: carry Fs onto the new
 // plane (tilt, then the mean spin `twist` about n), apply the law to the sliding part of the
 // relative contact-point velocity V over dt. Returns the force on j (or on the ball).
+// V is the motion over [n-1, n], so it is resolved on the mid-step plane (normal n_mid) and the
+// sliding then carried onto the end plane n like Fs: the second half of the twist, the half
+// tilt by projection (exact to first order in the turn). Resolved on the end plane, the
+// increment misses half the twist and the ledger's trapezoidal work and the stored energy
+// part at first order in dt (measured, tests/property/test_ledger_order.cpp).
 inline Vec3 update_contact(const LinearContactParams& p, ContactState& s, const Vec3& n,
-                           double Un, const Vec3& V, double twist, double dt, double& slip) {
-  const Vec3 dUs = (V - V.dot(n) * n) * dt;
+                           const Vec3& n_mid, double Un, const Vec3& V, double twist, double dt,
+                           double& slip) {
+  const Vec3 dUs_mid = (V - V.dot(n_mid) * n_mid) * dt;      // m, in the mid-step plane
+  const Vec3 dUs_twisted = dUs_mid + (0.5 * twist) * n.cross(dUs_mid);
+  const Vec3 dUs = dUs_twisted - n * n.dot(dUs_twisted);     // m, in the end plane
   const Vec3 Fs_rot = s.active ? rotate_onto_plane(s.Fs, s.n, n, twist) : Vec3::Zero();
   const LinearLawResult law = linear_contact_law(p, Un, dUs, Fs_rot);
   s.Fs = law.Fs;
@@ -88,9 +96,13 @@ inline PairForces contact_linear_step(const LinearContactParams& p, ContactState
   const Vec3 n = d / dist;
   const double Un = k.Ri + k.Rj - dist;
   const Vec3 xc = k.xi + (k.Ri - 0.5 * Un) * n;
-  const Vec3 V = (k.vj + k.wj.cross(xc - k.xj)) - (k.vi + k.wi.cross(xc - k.xi));
+  // Mid-step geometry (leapfrog: d(n-1) = d - dt (vj - vi) exactly); xc - xi = ((Ri - Rj) n + d)/2.
+  const Vec3 d_mid = d - (0.5 * dt) * (k.vj - k.vi);        // m
+  const Vec3 n_mid = d_mid * (1.0 / d_mid.norm());           // the projection normal
+  const Vec3 ri_mid = 0.5 * ((k.Ri - k.Rj) * n_mid + d_mid);  // m, arm of i at mid-step
+  const Vec3 V = (k.vj + k.wj.cross(ri_mid - d_mid)) - (k.vi + k.wi.cross(ri_mid));
   double slip;
-  const Vec3 F = update_contact(p, s, n, Un, V, 0.5 * (k.wi + k.wj).dot(n) * dt, dt, slip);
+  const Vec3 F = update_contact(p, s, n, n_mid, Un, V, 0.5 * (k.wi + k.wj).dot(n) * dt, dt, slip);
   return {-F, F, (xc - k.xi).cross(-F), (xc - k.xj).cross(F), slip};
 }
 
@@ -106,9 +118,11 @@ inline WallForce contact_wall_step(const LinearContactParams& p, ContactState& s
                                    const Vec3& n, double Un, const Vec3& v,
                                    const Vec3& w, double R, const Vec3& v_wall, double dt) {
   const Vec3 arm = -(R - 0.5 * Un) * n;  // from the ball centre to the contact point
-  const Vec3 V = (v + w.cross(arm)) - v_wall;
+  // The plane does not turn; the arm at mid-step, with Un(n-1) = Un + dt (v - v_wall).n.
+  const Vec3 arm_mid = -(R - 0.5 * (Un + 0.5 * dt * (v - v_wall).dot(n))) * n;
+  const Vec3 V = (v + w.cross(arm_mid)) - v_wall;
   double slip;
-  const Vec3 F = update_contact(p, s, n, Un, V, 0.5 * w.dot(n) * dt, dt, slip);
+  const Vec3 F = update_contact(p, s, n, n, Un, V, 0.5 * w.dot(n) * dt, dt, slip);
   return {F, arm.cross(F), slip};
 }
 

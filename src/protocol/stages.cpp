@@ -18,14 +18,17 @@ using Clock = std::chrono::steady_clock;
 void servo_walls(Scene& s, const StageSpec& st, const bool servo_axes[3]) {
   const BoxStress b = box_stress(s);
   const ServoParams p{st.confining_stress, st.servo_gain, st.servo_max_speed};
+  // The servo's stiffness Kn Nc: the sum of the normal stiffnesses (ball and wall in series) of
+  // the wall's touching contacts at this step, so balls of different kn count as they are.
+  double Kn_sum[6] = {};
+  for (const WallPair& q : s.wall_pairs)
+    if (q.state.active) Kn_sum[q.wall] += q.Kn;
   for (int k = 0; k < 6; ++k) {
     const int axis = k / 2;
     if (!servo_axes[axis]) continue;
     Wall& W = s.walls[std::size_t(k)];
     const double area = b.L[(axis + 1) % 3] * b.L[(axis + 2) % 3];
-    // The servo's stiffness is that of one ball-wall contact (ball and wall in series), taken
-    // from the first ball-wall pair: every ball and wall share kn in the paper's specimen.
-    const double Kn = s.wall_pairs.empty() ? W.kn : s.wall_pairs.front().Kn;
+    const double Kn = W.contacts > 0 ? Kn_sum[k] / double(W.contacts) : W.kn;  // mean, N/m
     W.velocity = servo_speed(p, b.sigma_wall[k], area, Kn, W.contacts, s.dt) * W.normal;
   }
 }

@@ -108,9 +108,10 @@ TEST(Protocol, IsotropicServoConvergesWithinCap) {
 }
 
 // Every term of the ledger is exercised (bonds break, contacts slip and separate, walls work,
-// damping dissipates) and the balance closes to issue 4's floor at every row. The residual's
-// ratios on halving dt are printed, not asserted: measured 1.6 and 2.0 (first order; the
-// binary-collision ensemble of validation/ is second order), see validation/README.md.
+// damping dissipates) and the balance closes to issue 4's floor at every row. On halving dt
+// twice the residual falls at second order (issue 4): with the increments of bonds and contacts
+// resolved on the mid-step frame (tests/property/test_ledger_order.cpp isolates each mechanism);
+// resolved on the end-of-step frame it fell at first order (ratios 1.62, 1.99).
 TEST(Protocol, EnergyLedgerClosesWhileCrushing) {
   double residual[3];
   for (int level = 0; level < 3; ++level) {
@@ -130,8 +131,31 @@ TEST(Protocol, EnergyLedgerClosesWhileCrushing) {
     for (const Row& row : run.rows) EXPECT_LE(std::abs(row.E.residual()), 1e-3 * std::abs(row.E.boundary) + 1e-12);
     residual[level] = std::abs(E.residual());
   }
-  std::printf("residual ratios on halving dt: %.2f, %.2f (4 = second order)\n", residual[0] / residual[1],
-              residual[1] / residual[2]);
+  const double order[2] = {std::log2(residual[0] / residual[1]), std::log2(residual[1] / residual[2])};
+  std::printf("residual ratios on halving dt: %.2f, %.2f (4 = second order), orders %.2f, %.2f\n",
+              residual[0] / residual[1], residual[1] / residual[2], order[0], order[1]);
+  // Second order, not first: a crushing run is chaotic (trajectories, breaks and contact
+  // events differ between the three runs), so each order scatters about 2; 1.7 still fails the
+  // first-order residual (orders 0.7 and 1.0 before the mid-step frame).
+  EXPECT_GT(order[0], 1.7);
+  EXPECT_GT(order[1], 1.7);
+}
+
+// SPEC 5 / issue 4: during shearing sigma_3 (the mean of the four lateral walls) stays at the
+// confining stress. The servo is proportional, so the lateral walls lag the specimen's dilation
+// by v Kn Nc dt / (alpha A) (0.1-0.2% at 0.03 m/s), more where the needed speed nears the cap.
+TEST(Protocol, LateralStressFollowsTheConfiningStress) {
+  const ShearRun run = shear(true, 0.4, 0.03);
+  double mean = 0.0, worst = 0.0;
+  for (const Row& r : run.rows) {
+    const double dev = std::abs(r.sigma_3 - 1e6) / 1e6;
+    mean += dev / double(run.rows.size());
+    worst = std::max(worst, dev);
+  }
+  std::printf("sigma_3 during shearing (mu 0.4, to 3%%): mean |sigma_3 - target| / target %.3g%%, "
+              "worst row %.3g%% (%zu rows)\n", 100.0 * mean, 100.0 * worst, run.rows.size());
+  EXPECT_LT(mean, 0.01);   // issue 4's 1%, on the mean over the rows (measured 0.05%)
+  EXPECT_LT(worst, 0.01);  // and at every row here (measured 0.42%)
 }
 
 // breakable = false: no bond breaks; fragments stay whole, so B_b = 0 and B_r only reflects
