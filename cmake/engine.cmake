@@ -43,4 +43,5 @@ target_include_directories(stability PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 
 if(CRUMBLE_TESTS)
   crumble_test(test_checkpoint SOURCES tests/io/test_checkpoint.cpp LIBS crumble_engine)
+  crumble_test(test_ledger_order SOURCES tests/property/test_ledger_order.cpp LIBS crumble_engine)
 endif()

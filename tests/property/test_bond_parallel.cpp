@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <vector>
 
 #include "physics/bond_parallel.hpp"
@@ -183,19 +184,26 @@ RC_GTEST_PROP(BondParallel, StressFreeAtCreation, ()) {
   const BondResult r = bond_parallel_step(q.p, s, k, q.dt);
   RC_ASSERT(r.Fj.isZero(0.0) && r.Tj.isZero(0.0) && r.Ti.isZero(0.0));
   RC_ASSERT(r.broke == BreakMode::none && bond_energy(q.p, s) == 0.0);
-  // A common rigid spin w: vj - vi = w x (xj - xi) makes V zero up to rounding.
-  BondState s2 = bond_of(q);
+  // A common rigid spin w over a leapfrog step: the centre line turns about its mid-step
+  // position d_mid, vj - vi = w x d_mid, and d(n) = d_mid + dt/2 (vj - vi) (the kernel resolves
+  // the step on d_mid): V is zero up to rounding.
   k.wi = k.wj = draw_box(200.0);
-  k.vj = k.vi + k.wi.cross(k.xj - k.xi);
+  const Vec3 d_mid = q.k.xj - q.k.xi;
+  k.vj = k.vi + k.wi.cross(d_mid);
+  k.xj = k.xi + d_mid + (0.5 * q.dt) * (k.vj - k.vi);
+  BondState s2 = make_bond(k.xi, k.xj, q.k.Ri, q.k.Rj, q.lambda);
   const BondResult r2 = bond_parallel_step(q.p, s2, k, q.dt);
-  // V is a sum of terms of size |v| and |w| (Ri + Rj), each rounded to an ulp or two.
-  const double V_size = k.vi.norm() + k.vj.norm() + k.wi.norm() * (q.k.Ri + q.k.Rj);
+  // V is a sum of terms of size |v| and |w| (Ri + Rj), each rounded to an ulp or two; positions
+  // of size |x| round to eps |x|, which the spin turns into eps |w| |x| of velocity.
+  const double V_size = k.vi.norm() + k.vj.norm() + k.wi.norm() * (q.k.Ri + q.k.Rj + k.xi.norm() + k.xj.norm());
   const double dF = 8 * eps * (q.p.kn_bar + q.p.ks_bar) * s2.A * V_size * q.dt;
   RC_ASSERT(r2.Fj.norm() <= dF);
   RC_ASSERT(s2.Mbn == 0.0 && s2.Mbs.isZero(0.0));  // wj - wi = 0 exactly
 }
 
 RC_GTEST_PROP(BondParallel, SmallIncrementsFollowTheStiffnesses, ()) {
+  // The drawn pair is the geometry at the middle of the step, where the kernel resolves the
+  // motion; leapfrog puts the balls dt/2 further at step n.
   const Pair q = draw_pair(false);
   BondState s = bond_of(q);
   preload(s);
@@ -204,28 +212,35 @@ RC_GTEST_PROP(BondParallel, SmallIncrementsFollowTheStiffnesses, ()) {
   const Mode mode = draw_mode();
   const double rate = (mode == Mode::opening || mode == Mode::sliding) ? draw(-0.1, 0.1)
                                                                         : draw(-200.0, 200.0);
-  const PairKinematics k = pure_motion(q.k, mode, rate, t, draw_box(0.1));
+  PairKinematics k = pure_motion(q.k, mode, rate, t, draw_box(0.1));
+  k.xi += (0.5 * q.dt) * k.vi;
+  k.xj += (0.5 * q.dt) * k.vj;
   bond_parallel_step(q.p, s, k, q.dt);
   const double dU = rate * q.dt;  // m or rad, the one prescribed relative motion
   const double kA = q.p.kn_bar * s.A, sA = q.p.ks_bar * s.A;  // N/m
   const double sJ = q.p.ks_bar * s.J, kI = q.p.kn_bar * s.I;  // N m/rad
-  const double dFbn = mode == Mode::opening ? kA * dU : 0.0;
-  const Vec3 dFbs = mode == Mode::sliding ? Vec3(-sA * dU * t) : Vec3::Zero();
-  const double dMbn = mode == Mode::twist ? -sJ * dU : 0.0;
-  const Vec3 dMbs = mode == Mode::bending ? Vec3(-kI * dU * t) : Vec3::Zero();
+  // The stored vectors are carried onto the end plane (no mean spin about n: no twist) and the
+  // in-plane increments are projected onto it, as the kernel does.
+  const Vec3 n_end = normal_of(k);
+  auto on_end = [&](const Vec3& u) { return Vec3(u - n_end * n_end.dot(u)); };
+  const double Fbn = s0.Fbn + (mode == Mode::opening ? kA * dU : 0.0);
+  const Vec3 Fbs = rotate_onto_plane(s0.Fbs, n, n_end, 0.0) + (mode == Mode::sliding ? on_end(-sA * dU * t) : Vec3::Zero());
+  const double Mbn = s0.Mbn + (mode == Mode::twist ? -sJ * dU : 0.0);
+  const Vec3 Mbs = rotate_onto_plane(s0.Mbs, n, n_end, 0.0) + (mode == Mode::bending ? on_end(-kI * dU * t) : Vec3::Zero());
   // V and dTheta are sums of a few terms, each exact to an ulp or two of the speeds involved
-  // (16 eps of the kinematic scale), and the stored values round to a few ulp of themselves
-  // when added to and carried onto the (identical) plane (4 eps of old + new).
-  const double R = q.k.Ri + q.k.Rj;
-  const double Us = (k.vi.norm() + k.vj.norm() + (k.wi.norm() + k.wj.norm()) * R) * q.dt;  // m
-  const double Ts = (k.wi.norm() + k.wj.norm()) * q.dt;                                  // rad
+  // (16 eps of the kinematic scale; positions of size X round to eps X, tilting the mid-step
+  // frame by eps X / R), and the stored values round to a few ulp of themselves when added to
+  // and carried onto the plane (4 eps of old + new).
+  const double R = q.k.Ri + q.k.Rj, X = k.xi.norm() + k.xj.norm();
+  const double Us = (k.vi.norm() + k.vj.norm() + (k.wi.norm() + k.wj.norm()) * R) * q.dt * (1.0 + X / R);  // m
+  const double Ts = (k.wi.norm() + k.wj.norm()) * q.dt * (1.0 + X / R);                                  // rad
   auto tol = [](double K_times_scale, double before, double after) {
     return 16 * eps * K_times_scale + 4 * eps * (before + after);
   };
-  RC_ASSERT(std::abs(s.Fbn - s0.Fbn - dFbn) <= tol(kA * Us, std::abs(s0.Fbn), std::abs(s.Fbn)));
-  RC_ASSERT((s.Fbs - s0.Fbs - dFbs).norm() <= tol(sA * Us, s0.Fbs.norm(), s.Fbs.norm()));
-  RC_ASSERT(std::abs(s.Mbn - s0.Mbn - dMbn) <= tol(sJ * Ts, std::abs(s0.Mbn), std::abs(s.Mbn)));
-  RC_ASSERT((s.Mbs - s0.Mbs - dMbs).norm() <= tol(kI * Ts, s0.Mbs.norm(), s.Mbs.norm()));
+  RC_ASSERT(std::abs(s.Fbn - Fbn) <= tol(kA * Us, std::abs(s0.Fbn), std::abs(s.Fbn)));
+  RC_ASSERT((s.Fbs - Fbs).norm() <= tol(sA * Us, s0.Fbs.norm(), s.Fbs.norm()));
+  RC_ASSERT(std::abs(s.Mbn - Mbn) <= tol(sJ * Ts, std::abs(s0.Mbn), std::abs(s.Mbn)));
+  RC_ASSERT((s.Mbs - Mbs).norm() <= tol(kI * Ts, s0.Mbs.norm(), s.Mbs.norm()));
 }
 
 // Rate (m/s or rad/s) of a pure mode that raises its stress by strength / N_t per step (SPEC 3):
@@ -347,23 +362,24 @@ double step_work(const BondResult& o, const BondResult& r, const PairKinematics&
   return W;
 }
 
-// Exact form of "stored energy = work done on the bond": with the frame fixed (positions held)
-// and the mean spin about n zero, each increment obeys
-// E_new - E_old = -1/2 (F_old + F_new).V dt - 1/2 (M_old + M_new).dTheta exactly (SPEC 3 is
-// linear in the increments), and V dt, dTheta are what the balls' velocities and spins do.
+// Exact form of "stored energy = work done on the bond": with no relative translation of the
+// centres (vi = vj, so the frame stays put under leapfrog) and no mean spin about n, each
+// increment obeys E_new - E_old = -1/2 (F_old + F_new).V dt - 1/2 (M_old + M_new).dTheta
+// exactly (SPEC 3 is linear in the increments), and V dt, dTheta are what the balls' velocities
+// and spins do. A common spin c in the plane slides the contact point; a relative spin w bends
+// and twists the bond.
 RC_GTEST_PROP(BondParallel, StoredEnergyEqualsWorkOnTheBondExactly, ()) {
   const Pair q = draw_pair(false);
   BondState s = bond_of(q);
-  const Vec3 xc = contact_point(q.k);
+  const Vec3 n = normal_of(q.k);
   BondResult old{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), BreakMode::none, 0.0};
   double W = 0.0, W_abs = 0.0;
   for (int step = *rc::gen::inRange(1, 201); step > 0; --step) {
     PairKinematics k = q.k;
-    const Vec3 V = draw_box(0.1), w = draw_box(200.0);  // relative motion of the contact point
-    k.wj = 0.5 * w;
-    k.wi = -k.wj;
-    k.vj = 0.5 * V - k.wj.cross(xc - k.xj);
-    k.vi = -0.5 * V - k.wi.cross(xc - k.xi);
+    const Vec3 c = draw(-200.0, 200.0) * draw_tangent(n), w = draw_box(200.0);  // rad/s
+    k.wi = c - 0.5 * w;
+    k.wj = c + 0.5 * w;
+    k.vi = k.vj = draw_box(0.1);
     const BondResult r = bond_parallel_step(q.p, s, k, q.dt);
     W += step_work(old, r, k, q.dt, &W_abs);
     old = r;
@@ -374,41 +390,56 @@ RC_GTEST_PROP(BondParallel, StoredEnergyEqualsWorkOnTheBondExactly, ()) {
   RC_ASSERT(std::abs(E + W) <= 64 * eps * (W_abs + E));
 }
 
-// The physical path: ball i held at rest, ball j moves and spins at random (leapfrog). Per step,
-// exactly, E_new - E_old = -1/2 (Fj' + Fj_new).V dt - 1/2 (Mj' + Mj_new).dTheta, where Fj', Mj'
-// are the old force and moment carried onto the new frame, while the trapezoidal work is
-// W = 1/2 (Fj_old + Fj_new).(vj dt) + 1/2 (Tj_old + Tj_new).(wj dt). Their sum D (below) is
-// second order: the frame turns during the step and j's lever arm xc - xj changes.
-RC_GTEST_PROP(BondParallel, StoredEnergyEqualsWorkAlongAnElasticPath, ()) {
-  const Pair q = draw_pair(false);
-  BondState s = bond_of(q);
-  PairKinematics k = q.k;
+// The physical path: ball i held at rest, ball j moving and spinning smoothly (leapfrog,
+// velocities at half steps). The frame turns and j's lever arm changes during each step, so the
+// stored energy and minus the trapezoidal work part by the discretisation only: over a fixed
+// duration |E + W| must fall at second order in dt (the kernel resolves each step on its
+// mid-step frame; resolved on the end frame it fell at first order).
+double elastic_path_gap(double dt, int mode, double* W_abs) {
+  const double T = 2e-5;  // s, the duration of the path
+  BondParams p{4e12, 3e12, 1e8, 1e8, false};
+  PairKinematics k;
+  k.Ri = 4e-4;
+  k.Rj = 3e-4;
+  k.xi = Vec3::Zero();
+  k.vi = k.wi = Vec3::Zero();
+  k.xj = (k.Ri + k.Rj) * Vec3(0.6, 0.0, 0.8);
+  BondState s = make_bond(k.xi, k.xj, k.Ri, k.Rj, 0.5);
+  const double Om = 2.0 * bond_pi / T;  // rad/s
+  // m/s and rad/s: a drift plus an oscillation of the velocity; a steady spin (mode 0) or a
+  // steady plus an oscillating one (mode 1).
+  const Vec3 a(0.02, -0.01, 0.03), b(-0.03, 0.04, 0.01);
+  const Vec3 c(100.0, -200.0, 50.0), e(-150.0, 120.0, 90.0);
   BondResult old{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), BreakMode::none, 0.0};
-  double W = 0.0, W_abs = 0.0, bound = 0.0;
-  for (int step = *rc::gen::inRange(1, 201); step > 0; --step) {
-    const BondState so = s;
-    const Vec3 a_old = contact_point(k) - k.xj, n_old = s.n;
-    k.vj = draw_box(0.1);
-    k.wj = draw_box(200.0);
-    k.xj += q.dt * k.vj;
-    const BondResult r = bond_parallel_step(q.p, s, k, q.dt);
-    W += step_work(old, r, k, q.dt, &W_abs);
-    // D = 1/2 (Fj_old - Fj').V dt + 1/2 (Mj_old - Mj').dTheta
-    //   + 1/2 Fj_old.(wj x (a_old - a_new)) dt, a = xc - xj, bounded term by term: a turn by angle phi moves a vector by at most phi |v|; the tilt
-    // between two unit normals is at most 1.1 |n_new - n_old| (arc/chord, small angles); the
-    // twist is 1/2 |wj.n| dt.
-    const double dn = (s.n - n_old).norm();
-    const double phi = 1.1 * dn + 0.5 * k.wj.norm() * q.dt;
-    const double dF = std::abs(so.Fbn) * dn + phi * so.Fbs.norm();
-    const double dM = std::abs(so.Mbn) * dn + phi * so.Mbs.norm();
-    const Vec3 a_new = contact_point(k) - k.xj;
-    bound += 0.5 * q.dt * (dF * rel_velocity(k).norm() + dM * k.wj.norm() +
-                           old.Fj.norm() * k.wj.norm() * (a_old - a_new).norm());
+  double W = 0.0;
+  *W_abs = 0.0;
+  const int steps = int(std::lround(T / dt));
+  for (int n = 1; n <= steps; ++n) {
+    const double t = (n - 0.5) * dt;  // s, the half step the velocities live at
+    k.vj = a + std::cos(Om * t) * b;
+    k.wj = c + (mode == 0 ? 0.0 : std::sin(Om * t)) * e;
+    k.xj += dt * k.vj;
+    const BondResult r = bond_parallel_step(p, s, k, dt);
+    W += step_work(old, r, k, dt, W_abs);
     old = r;
   }
-  const double E = bond_energy(q.p, s);
-  RC_ASSERT(std::abs(E + W) <= bound + 64 * eps * (W_abs + E));  // rounding as in the exact test
-  RC_ASSERT(bound <= 1e-3 * W_abs);  // the bound is second order: a real test of E = -W
+  return std::abs(bond_energy(p, s) + W);
+}
+
+TEST(BondParallel, StoredEnergyEqualsWorkAlongAnElasticPathAtSecondOrder) {
+  for (int mode = 0; mode < 2; ++mode) {
+    double W_abs;
+    const double e1 = elastic_path_gap(4e-8, mode, &W_abs), e2 = elastic_path_gap(2e-8, mode, &W_abs),
+                 e3 = elastic_path_gap(1e-8, mode, &W_abs);
+    std::printf("mode %d: |E + W| = %.3e, %.3e, %.3e of %.3e J: orders %.2f, %.2f\n", mode, e1, e2, e3,
+                W_abs, std::log2(e1 / e2), std::log2(e2 / e3));
+    // The gap is discretisation, far above rounding (64 eps of the work's size).
+    ASSERT_GT(e3, 1e3 * 64 * eps * W_abs);
+    // Second order gives 4 per halving, first order 2: 3 tells them apart with room for the
+    // higher-order terms.
+    EXPECT_GT(e1 / e2, 3.0) << "mode " << mode;
+    EXPECT_GT(e2 / e3, 3.0) << "mode " << mode;
+  }
 }
 
 // Objectivity of the incremental law: a loaded bond carried by a rigid rotation of the pair
