@@ -22,9 +22,15 @@ if(CRUMBLE_TESTS)
   crumble_test(test_determinism SOURCES tests/golden/test_determinism.cpp LIBS crumble_engine)
 endif()
 
-# Benchmark (not a ctest test): ns per ball-step on a dense pressed pack.
+# Benchmark (not a ctest test): ns per ball-step of a scene file, a dense pressed pack, and the
+# pack's scaling with N; with VTK it can write frames as `crumble run` does (crumble_frames,
+# defined in cli.cmake).
 add_executable(bench_engine validation/bench/bench_engine.cpp)
-target_link_libraries(bench_engine PRIVATE crumble_engine)
+target_link_libraries(bench_engine PRIVATE crumble_engine crumble_io)
+if(CRUMBLE_VTK)
+  target_link_libraries(bench_engine PRIVATE crumble_frames)
+  target_compile_definitions(bench_engine PRIVATE CRUMBLE_HAVE_VTK)
+endif()
 
 if(CRUMBLE_TESTS)
   crumble_test(test_protocol SOURCES tests/golden/test_protocol.cpp LIBS crumble_engine)

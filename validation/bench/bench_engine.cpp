@@ -1,24 +1,93 @@
 // Benchmark (not a test): ns per ball-step of the whole engine step (neighbours, contacts,
-// bonds, walls, integration, ledger) on a dense pack of frictional balls pressed by walls.
-//   bench_engine [n_per_edge=31] [steps=1000] [repeats=5] [press=0.01]
-// 31^3 = 29,791 balls of radius 0.4-0.5 mm on a cubic lattice of spacing 0.9 mm, friction 0.5, damping
-// 0.7, the six walls closing at 0.05 m/s each; prints every repeat and the median.
+// bonds, walls, integration, energy ledger), wall-clock and CPU time of this thread.
+//   bench_engine scene FILE [steps=400] [repeats=3] [frames_every=0]
+//       a scene file (e.g. the peer scene of peer_scene/make.sh), stepped with step() after
+//       10 untimed warm-up steps; frames_every > 0 writes a VTK frame (balls, bonds, walls and
+//       fragments, as `crumble run` does) every that many steps, its cost included.
+//   bench_engine pack [n_per_edge=31] [steps=300] [repeats=3] [press=0.003] [frames_every=0]
+//       n^3 frictional balls of radius 0.4-0.5 mm on a cubic lattice of spacing 0.9 mm, friction
+//       0.5, damping 0.7, pressed by the six walls (closing at 0.05 m/s each) by `press` of the
+//       box edge before timing: a dense compressed pack.
+//   bench_engine scaling [steps=200] [repeats=3]
+//       the pack at n = 10, 20, 31, 46 (1,000, 8,000, 29,791, 97,336 balls).
+//   bench_engine peak
+//       the core's measured peak for the build's instruction set (SSE2, no -march, no FMA
+//       under -ffp-contract=off): independent two-wide adds and multiplies, flops per ns of CPU.
+// Each repeat continues the same run; the median of the repeats is printed. On a shared
+// machine the CPU time (CLOCK_THREAD_CPUTIME_ID) is the steadier figure; compare codes only
+// side by side.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
+#include <emmintrin.h>
+#include <filesystem>
+#include <memory>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "engine/scene_build.hpp"
+#include "io/scene_toml.hpp"
+#include "protocol/measure.hpp"
+#ifdef CRUMBLE_HAVE_VTK
+#include "io/scene_frames.hpp"
+#endif
 
 using namespace crumble;
 
-int main(int argc, char** argv) {
-  const int n = argc > 1 ? std::atoi(argv[1]) : 31;
-  const int steps = argc > 2 ? std::atoi(argv[2]) : 1000;
-  const int repeats = argc > 3 ? std::atoi(argv[3]) : 5;
-  const double press_fraction = argc > 4 ? std::atof(argv[4]) : 0.01;  // of the box edge
+namespace {
+
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+struct Timing {
+  double wall_ns, cpu_ns;  // medians, ns per ball-step
+};
+
+// Steps `sim` repeats x steps times; returns the medians and prints every repeat.
+Timing time_steps(Simulation& sim, int steps, int repeats, int frames_every, const char* label) {
+#ifdef CRUMBLE_HAVE_VTK
+  std::unique_ptr<FrameSeries> frames;
+  const std::string dir = (std::filesystem::temp_directory_path() / "crumble_bench_frames").string();
+  if (frames_every > 0) frames = std::make_unique<FrameSeries>(dir);
+#else
+  if (frames_every > 0) {
+    std::fprintf(stderr, "bench_engine: built without VTK, frames_every must be 0\n");
+    std::exit(2);
+  }
+#endif
+  const double per = 1e9 / (double(steps) * double(sim.scene.size()));
+  std::vector<double> wall, cpu;
+  for (int rep = 0; rep < repeats; ++rep) {
+    const auto w0 = std::chrono::steady_clock::now();
+    const double c0 = cpu_seconds();
+    for (int s = 0; s < steps; ++s) {
+      step(sim);
+#ifdef CRUMBLE_HAVE_VTK
+      if (frames && (s + 1) % frames_every == 0) frames->write(sim.scene, scene_fragments(sim.scene));
+#endif
+    }
+    cpu.push_back((cpu_seconds() - c0) * per);
+    wall.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count() * per);
+    std::printf("%s repeat %d: %.1f ns per ball-step wall, %.1f cpu\n", label, rep, wall.back(), cpu.back());
+  }
+#ifdef CRUMBLE_HAVE_VTK
+  if (frames) std::filesystem::remove_all(dir);
+#endif
+  return {median(wall), median(cpu)};
+}
+
+Simulation dense_pack(int n, double press_fraction) {
   SceneSpec spec;
   spec.path = "<dense pack>";
   spec.run.dt_safety = 0.8;
@@ -53,21 +122,92 @@ int main(int argc, char** argv) {
   // Press until the pack is dense: each wall moves in by press_fraction of the box.
   const int press = int(press_fraction * L / 0.05 / sim.scene.dt);
   for (int s = 0; s < press; ++s) step(sim);
+  return sim;
+}
+
+void describe(const Simulation& sim) {
   std::size_t active = 0;
   for (const Pair& p : sim.scene.pairs) active += p.state.active;
-  std::printf("balls %zu, dt %.3g s, after %d pressing steps: %zu contacts (%.2f per ball), %zu candidate pairs\n",
-              sim.scene.size(), sim.scene.dt, press, active, 2.0 * double(active) / double(sim.scene.size()),
-              sim.scene.pairs.size());
-  std::vector<double> ns;
-  for (int rep = 0; rep < repeats; ++rep) {
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int s = 0; s < steps; ++s) step(sim);
-    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    ns.push_back(sec * 1e9 / (double(steps) * double(sim.scene.size())));
-    std::printf("repeat %d: %.1f ns per ball-step\n", rep, ns.back());
+  std::printf("balls %zu, bonds %zu, dt %.3g s: %zu contacts (%.2f per ball), %zu candidate pairs\n",
+              sim.scene.size(), sim.scene.bonds.size(), sim.scene.dt, active,
+              2.0 * double(active) / double(sim.scene.size()), sim.scene.pairs.size());
+}
+
+// Flops per ns of CPU time reached by 6 independent chains of two-wide adds and 6 of
+// multiplies (14 of the 16 SSE registers; enough to hide a 3-cycle latency on two add and two
+// multiply pipes); the best of 5 tries.
+double peak_flops_per_ns() {
+  // Named variables, not an array: each chain must live in its own register.
+  __m128d a0 = _mm_set1_pd(1.0), a1 = _mm_set1_pd(1.1), a2 = _mm_set1_pd(1.2),
+          a3 = _mm_set1_pd(1.3), a4 = _mm_set1_pd(1.4), a5 = _mm_set1_pd(1.5);
+  __m128d m0 = _mm_set1_pd(1.0), m1 = _mm_set1_pd(0.9), m2 = _mm_set1_pd(0.8),
+          m3 = _mm_set1_pd(0.7), m4 = _mm_set1_pd(0.6), m5 = _mm_set1_pd(0.5);
+  const __m128d inc = _mm_set1_pd(1e-9), mul = _mm_set1_pd(1.0 + 1e-12);
+  const long iters = 50000000;
+  double best = 0.0;
+  for (int t = 0; t < 5; ++t) {
+    const double c0 = cpu_seconds();
+    for (long i = 0; i < iters; ++i) {
+      a0 = _mm_add_pd(a0, inc); m0 = _mm_mul_pd(m0, mul);
+      a1 = _mm_add_pd(a1, inc); m1 = _mm_mul_pd(m1, mul);
+      a2 = _mm_add_pd(a2, inc); m2 = _mm_mul_pd(m2, mul);
+      a3 = _mm_add_pd(a3, inc); m3 = _mm_mul_pd(m3, mul);
+      a4 = _mm_add_pd(a4, inc); m4 = _mm_mul_pd(m4, mul);
+      a5 = _mm_add_pd(a5, inc); m5 = _mm_mul_pd(m5, mul);
+    }
+    const double sec = cpu_seconds() - c0;
+    best = std::max(best, double(iters) * 12 * 2 / sec * 1e-9);  // 12 two-wide ops per iteration
   }
-  std::sort(ns.begin(), ns.end());
-  std::printf("median %.1f ns per ball-step (%d repeats of %d steps, %lld neighbour rebuilds in all)\n",
-              ns[ns.size() / 2], repeats, steps, (long long)sim.verlet.rebuilds);
+  const __m128d sum = _mm_add_pd(_mm_add_pd(_mm_add_pd(a0, a1), _mm_add_pd(a2, a3)),
+                                 _mm_add_pd(_mm_add_pd(a4, a5), _mm_add_pd(_mm_add_pd(m0, m1),
+                                 _mm_add_pd(_mm_add_pd(m2, m3), _mm_add_pd(m4, m5)))));
+  std::printf("(checksum %.3f)\n", _mm_cvtsd_f64(sum));
+  return best;
+}
+
+int arg_int(int argc, char** argv, int k, int def) { return argc > k ? std::atoi(argv[k]) : def; }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string mode = argc > 1 ? argv[1] : "pack";
+  if (mode == "scene" && argc > 2) {
+    const int steps = arg_int(argc, argv, 3, 400), repeats = arg_int(argc, argv, 4, 3);
+    const int frames_every = arg_int(argc, argv, 5, 0);
+    Simulation sim = build_simulation(read_scene(argv[2]));
+    for (int s = 0; s < 10; ++s) step(sim);
+    describe(sim);
+    const Timing t = time_steps(sim, steps, repeats, frames_every, "scene");
+    std::printf("median %.1f ns per ball-step wall, %.1f cpu (%d repeats of %d steps, frames every %d)\n",
+                t.wall_ns, t.cpu_ns, repeats, steps, frames_every);
+  } else if (mode == "pack") {
+    const int n = arg_int(argc, argv, 2, 31), steps = arg_int(argc, argv, 3, 300);
+    const int repeats = arg_int(argc, argv, 4, 3);
+    const double press = argc > 5 ? std::atof(argv[5]) : 0.003;
+    const int frames_every = arg_int(argc, argv, 6, 0);
+    Simulation sim = dense_pack(n, press);
+    describe(sim);
+    const Timing t = time_steps(sim, steps, repeats, frames_every, "pack");
+    std::printf("median %.1f ns per ball-step wall, %.1f cpu (%d repeats of %d steps, frames every %d)\n",
+                t.wall_ns, t.cpu_ns, repeats, steps, frames_every);
+  } else if (mode == "scaling") {
+    const int steps = arg_int(argc, argv, 2, 200), repeats = arg_int(argc, argv, 3, 3);
+    std::vector<std::pair<std::size_t, Timing>> rows;
+    for (int n : {10, 20, 31, 46}) {
+      Simulation sim = dense_pack(n, 0.003);
+      describe(sim);
+      rows.push_back({sim.scene.size(), time_steps(sim, steps, repeats, 0, "pack")});
+    }
+    std::printf("| N | ns per ball-step, wall | cpu |\n|---|---|---|\n");
+    for (const auto& [N, t] : rows) std::printf("| %zu | %.1f | %.1f |\n", N, t.wall_ns, t.cpu_ns);
+  } else if (mode == "peak") {
+    std::printf("peak: %.2f flops per ns of CPU (two-wide SSE2 adds and multiplies)\n", peak_flops_per_ns());
+  } else {
+    std::fprintf(stderr, "usage: bench_engine scene FILE [steps] [repeats] [frames_every]\n"
+                         "       bench_engine pack [n] [steps] [repeats] [press] [frames_every]\n"
+                         "       bench_engine scaling [steps] [repeats]\n"
+                         "       bench_engine peak\n");
+    return 2;
+  }
   return 0;
 }

@@ -1,7 +1,8 @@
 #!/bin/bash
 # Side-by-side speed of crumble and the peer DEM codes (YADE, LAMMPS, LIGGGHTS) on their common
 # scene (/work/shared/peers/README.md; issue 7): ns per ball-step = stepping wall time /
-# (steps x balls), setup excluded, median of RUNS runs, one process at a time, one thread each.
+# (steps x balls), setup excluded, median of RUNS runs, one process at a time, one thread each,
+# interleaved (round k runs every code once).
 #   validation/bench/bench_peers.sh            (from the repository root)
 # Environment: CRUMBLE (default build/bin/crumble), SCENE_DIR (default /tmp/crumble_peer_scene,
 # made by peer_scene/make.sh when it has no scene.toml), STEPS (2000), RUNS (3), PEERS (1; 0
@@ -32,15 +33,10 @@ median() { $py -c 'import statistics, sys; print("%.0f" % statistics.median(map(
 ns_of() { $py -c "print('%.1f' % ($1 / ($steps * $balls) * 1e9))"; }  # seconds -> ns per ball-step
 
 # crumble: stage seconds of summary.json.
-run_crumble() {  # scene_file label
-  local vals=() k s
-  for k in $(seq "$runs"); do
-    "$crumble" run "$1" --out "$work/crumble_$2_$k" --set "stage.press.steps=$steps" > "$work/crumble_$2_$k.log" 2>&1
-    s=$($py -c 'import json, sys; print(json.load(open(sys.argv[1]))["stages"][0]["seconds"])' \
-        "$work/crumble_$2_$k/summary.json")
-    vals+=("$(ns_of "$s")")
-  done
-  echo "${vals[*]}"
+crumble_ns() {  # scene_file label run
+  "$crumble" run "$1" --out "$work/crumble_$2_$3" --set "stage.press.steps=$steps" > "$work/crumble_$2_$3.log" 2>&1
+  ns_of "$($py -c 'import json, sys; print(json.load(open(sys.argv[1]))["stages"][0]["seconds"])' \
+           "$work/crumble_$2_$3/summary.json")"
 }
 
 # LAMMPS and LIGGGHTS: "Loop time of T on 1 procs for N steps with M atoms".
@@ -61,42 +57,38 @@ report_row() {  # key "code and model" ref_key
 }
 
 echo "scene $scene: $balls balls, $(($(wc -l < "$scene/bonds.csv") - 1)) bonds; $steps steps, $runs runs each" >&2
-res[cb]=$(run_crumble "$scene/scene.toml" bonded)
-res[cu]=$(run_crumble "$scene/scene_unbonded.toml" unbonded)
-
 have_peer() { [ "$peers" = 1 ] && command -v "$1" > /dev/null; }
-if have_peer yade; then
-  vals=()
-  for k in $(seq "$runs"); do
-    yade -j1 -n -x "$peerdir/yade/agglo_triax.py" "$scene" --steps "$steps" --warm 50 > "$work/yade_$k.log" 2>&1
-    vals+=("$($py -c 'import json, sys
-for l in open(sys.argv[1]):
-    if l.startswith("YADE-AGG-T: "): print("%.1f" % json.loads(l[12:])["ns_per_particle_step"])' "$work/yade_$k.log")")
-  done
-  res[yade]="${vals[*]}"
-fi
 if have_peer lmp; then
   [ -f "$scene/scene.data" ] || $py "$peerdir/lammps/csv2lammps.py" "$scene" "$scene/scene" > "$work/csv2lammps.log"
-  for mode in yes no; do
-    vals=()
-    for k in $(seq "$runs"); do
-      (cd "$work" && lmp -in "$peerdir/lammps/in.agglom" -var scene "$scene/scene" -var nsteps "$steps" \
-         -var vtop 0.05 -var bonds "$mode" -log "lammps_${mode}_$k.log" -screen none)
-      vals+=("$(loop_ns "$work/lammps_${mode}_$k.log")")
-    done
-    res[lmp_$mode]="${vals[*]}"
-  done
 fi
 if have_peer liggghts; then
   [ -f "$scene/scene.lig.data" ] || $py "$peerdir/lammps/csv2liggghts.py" "$scene" "$scene/scene" > "$work/csv2liggghts.log"
-  vals=()
-  for k in $(seq "$runs"); do
+fi
+add() { res[$1]="${res[$1]:-}${res[$1]:+ }$2"; }  # key value: appends one run's figure
+# Interleaved: each round runs every code once, so a change of the machine's load hits all.
+for k in $(seq "$runs"); do
+  echo "round $k of $runs, load average $(cut -d' ' -f1-3 /proc/loadavg)" >&2
+  add cb "$(crumble_ns "$scene/scene.toml" bonded "$k")"
+  if have_peer yade; then
+    yade -j1 -n -x "$peerdir/yade/agglo_triax.py" "$scene" --steps "$steps" --warm 50 > "$work/yade_$k.log" 2>&1
+    add yade "$($py -c 'import json, sys
+for l in open(sys.argv[1]):
+    if l.startswith("YADE-AGG-T: "): print("%.1f" % json.loads(l[12:])["ns_per_particle_step"])' "$work/yade_$k.log")"
+  fi
+  if have_peer lmp; then
+    for mode in yes no; do
+      (cd "$work" && lmp -in "$peerdir/lammps/in.agglom" -var scene "$scene/scene" -var nsteps "$steps" \
+         -var vtop 0.05 -var bonds "$mode" -log "lammps_${mode}_$k.log" -screen none)
+      add "lmp_$mode" "$(loop_ns "$work/lammps_${mode}_$k.log")"
+    done
+  fi
+  add cu "$(crumble_ns "$scene/scene_unbonded.toml" unbonded "$k")"
+  if have_peer liggghts; then
     (cd "$work" && liggghts -in "$peerdir/lammps/in.agglom.liggghts" -var scene "$scene/scene" -var nsteps "$steps" \
        -var vtop 0.05 -log "liggghts_$k.log" -screen "liggghts_$k.screen")
-    vals+=("$(loop_ns "$work/liggghts_$k.log")")
-  done
-  res[lig]="${vals[*]}"
-fi
+    add lig "$(loop_ns "$work/liggghts_$k.log")"
+  fi
+done
 
 echo "| code and model | ns per ball-step, each run | median | peer / crumble (same case) |"
 echo "|---|---|---|---|"
