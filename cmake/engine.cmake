@@ -39,3 +39,8 @@ endif()
 add_executable(stability validation/bench/stability.cpp)
 target_link_libraries(stability PRIVATE crumble_engine)
 target_include_directories(stability PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+
+if(CRUMBLE_TESTS)
+  crumble_test(test_divergence SOURCES tests/property/test_divergence.cpp LIBS crumble_engine)
+  crumble_test(test_skips SOURCES tests/golden/test_skips.cpp LIBS crumble_engine crumble_io)
+endif()

@@ -96,6 +96,30 @@ void print_plan(const SceneSpec& spec, const Simulation& sim, const BuildReport&
     if (st.kind == StageKind::triaxial) std::printf(", to axial strain %.3g at %.3g m/s per platen", st.axial_strain, st.platen_velocity);
     std::printf("\n");
   }
+  // The parts of the step this scene switches on (issue 7); the others are skipped.
+  std::printf("parts        bond loop      %s\n", s.bonds.empty() ? "off (no bonds)" : (std::to_string(s.bonds.size()) + " bonds").c_str());
+  std::string spin;
+  for (const StageSpec& st : spec.stages) {
+    Scene probe = s;  // can_spin under the stage's friction
+    probe.stage_friction = st.friction ? *st.friction : -1.0;
+    probe.stage_intra_friction = st.intra_friction ? *st.intra_friction : -1.0;
+    spin += (spin.empty() ? "" : ", ") + st.name + (can_spin(probe) ? " on" : " off");
+  }
+  std::printf("             rotation       %s (off: no friction, bond, applied moment or spin)\n", spin.c_str());
+  std::printf("             energy ledger  %s\n", spec.output.energy ? "on" : "off ([output] energy = false: energy columns empty)");
+  std::size_t breakable = 0;
+  for (const Bond& b : s.bonds) breakable += s.bond_params[std::size_t(b.material)].breakable;
+  std::string held;
+  for (const StageSpec& st : spec.stages)
+    if (st.unbreakable_bonds) held += (held.empty() ? "; held in " : ", ") + st.name;
+  std::printf("             breakage       %s\n", breakable ? (std::to_string(breakable) + " breakable bonds" + held).c_str() : "off (no breakable bond)");
+  std::printf("             walls          %zu, each tested only against the balls within the skin (%zu pairs now)\n", s.walls.size(), s.wall_pairs.size());
+  if (spec.output.frames_every > 0) std::printf("             frames         every %lld steps\n", (long long)spec.output.frames_every);
+  else if (spec.output.frames_every_strain > 0.0) std::printf("             frames         every %.3g axial strain (triaxial)\n", spec.output.frames_every_strain);
+  else std::printf("             frames         off\n");
+  if (s.density_scaling > 1.0) std::printf("             density scaling x%.3g\n", s.density_scaling);
+  else std::printf("             density scaling off\n");
+  std::printf("             divergence     non-finite, moved > r, energy, wall overlap and crossing every step; ball overlap every %lld\n", (long long)kOverlapStride);
 }
 
 void print_progress(const Progress& p) {

@@ -13,6 +13,9 @@
 namespace crumble {
 
 struct EnergyLedger {
+  // [output] energy. Off, the step books only the inputs (boundary, body) and the kinetic
+  // energy, which the divergence test needs, and history.csv leaves the energy columns empty.
+  bool on = true;
   // Cumulative since the stage started, J.
   double boundary = 0.0;          // work of walls and of prescribed (fixed) balls on the rest
   double body = 0.0;              // work of gravity and of applied loads
@@ -36,7 +39,8 @@ struct EnergyLedger {
   // The paper's E_d: everything the paper's PFC run did not separate, found by subtraction.
   double paper_damping() const { return damping + bond_released + contact_released + residual(); }
 
-  // Start of a stage: cumulative terms restart at zero, stored terms become the new reference.
+  // Start of a stage: cumulative terms restart at zero, stored terms become the new reference
+  // (`on` is kept).
   void restart() {
     boundary = body = friction = damping = bond_released = contact_released = 0.0;
     strain0 = strain;

@@ -2,7 +2,9 @@
 
 #include "physics/damping_local.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -201,11 +203,106 @@ void refresh_stored_energy(Simulation& sim) {
   sim.ledger.bond = bond;
 }
 
+bool can_spin(const Scene& s) {
+  // Ball-ball friction: the stage's values (pair_params), else min(mu_i, mu_j) > 0 for a pair.
+  const auto rough = std::count_if(s.mu.begin(), s.mu.end(), [](double m) { return m > 0.0; });
+  const bool pair_friction = s.stage_friction >= 0.0
+                                 ? s.stage_friction > 0.0 || s.stage_intra_friction > 0.0
+                                 : rough >= 2;
+  bool wall_friction = false;
+  for (const Wall& W : s.walls) wall_friction = wall_friction || (rough > 0 && W.mu > 0.0);
+  if (pair_friction || wall_friction) return true;
+  for (const Bond& b : s.bonds)
+    if (b.state.intact) return true;
+  for (std::size_t a = 0; a < s.size(); ++a)
+    if (!s.m_applied[a].isZero(0.0) || !s.w[a].isZero(0.0)) return true;
+  return false;
+}
+
+namespace {
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+constexpr const char* kLowerDt =
+    "lower run.dt_safety (or run.dt), or check stiffnesses, masses and initial overlaps";
+constexpr const char* kTooSoft =
+    "the contacts are too soft for the load or the impact: raise kn, slow the loading "
+    "(confining_stress, platen_velocity, servo_max_speed, initial velocities) or lower "
+    "run.dt_safety";
+
+[[noreturn]] void diverged(const Scene& s, DivergenceCause cause, Index ball,
+                           const std::string& what, const char* remedy) {
+  throw Diverged("diverged at step " + std::to_string(s.step) + ": " +
+                     (ball >= 0 ? "ball " + std::to_string(ball) + " " : "") + what + " (dt = " +
+                     num(s.dt) + " s = " + num(s.dt / critical_time_step(s)) + " dt_crit); " + remedy,
+                 cause, s.step, ball);
+}
+
+// The first ball whose position, velocity or spin is not finite, or -1 (then it is a wall).
+Index first_non_finite(const Scene& s) {
+  for (std::size_t a = 0; a < s.size(); ++a)
+    if (!finite(s.x[a]) || !finite(s.v[a]) || !finite(s.w[a])) return Index(a);
+  return -1;
+}
+
+// Overlap and wall-crossing tests on the state compute_forces just used (step n). Every ball
+// touching a wall or another ball is in the candidate lists (Verlet guarantee, update_neighbors),
+// so these lists are enough; ball-ball overlaps, read from the stored normal force, only when
+// pairs_too (every kOverlapStride steps).
+void check_contacts(const Scene& s, double limit, bool pairs_too) {
+  for (const WallPair& p : s.wall_pairs) {
+    const Wall& W = s.walls[std::size_t(p.wall)];
+    const double r = s.r[p.ball], gap = (s.x[p.ball] - W.point).dot(W.normal);
+    if (beyond_wall(gap, r))
+      diverged(s, DivergenceCause::left_box, p.ball,
+               "went through wall '" + W.name + "' (centre " + num(-gap / r) + " r beyond its plane)",
+               kTooSoft);
+    if (overlap_too_deep(r - gap, r, limit))
+      diverged(s, DivergenceCause::overlap, p.ball,
+               "overlaps wall '" + W.name + "' by " + num((r - gap) / r) + " r (limit " +
+                   num(limit) + " r)", kTooSoft);
+  }
+  if (!pairs_too) return;
+  for (const Pair& p : s.pairs) {
+    if (!p.state.active) continue;
+    const double Un = p.state.Fn / p.Kn, r_small = std::min(s.r[p.i], s.r[p.j]);
+    if (overlap_too_deep(Un, r_small, limit))
+      diverged(s, DivergenceCause::overlap, p.i,
+               "overlaps ball " + std::to_string(p.j) + " by " + num(Un / r_small) +
+                   " of the smaller radius (limit " + num(limit) + ")", kTooSoft);
+  }
+}
+
+// The deepest contact overlap now, relative to the smaller radius (of the last compute_forces).
+double deepest_overlap(const Scene& s) {
+  double deepest = 0.0;
+  for (const WallPair& p : s.wall_pairs) {
+    const Wall& W = s.walls[std::size_t(p.wall)];
+    const double r = s.r[p.ball];
+    deepest = std::max(deepest, (r - (s.x[p.ball] - W.point).dot(W.normal)) / r);
+  }
+  for (const Pair& p : s.pairs)
+    if (p.state.active) deepest = std::max(deepest, p.state.Fn / p.Kn / std::min(s.r[p.i], s.r[p.j]));
+  return deepest;
+}
+
+}  // namespace
+
 void advance(Simulation& sim) {
   Scene& s = sim.scene;
   EnergyLedger& E = sim.ledger;
   const double dt = s.dt;
   const std::size_t N = s.size();
+  // A stage starts (or the run): decide what this stage needs (issue 7).
+  if (sim.restart_ledger) {
+    sim.rotation = !sim.allow_skips || can_spin(s);
+    sim.overlap_limit = overlap_limit(deepest_overlap(s));
+  }
+  check_contacts(s, sim.overlap_limit, s.step % kOverlapStride == 0);
   double kinetic = 0.0;
   for (std::size_t a = 0; a < N; ++a) {
     const Vec3 F_body = s.f_applied[a] + s.gravity / s.inv_m[a] / s.density_scaling;
@@ -218,52 +315,74 @@ void advance(Simulation& sim) {
     } else {
       const Vec3 F = s.f[a] + F_body;
       const Vec3 Fd = local_damping(s.damping, F, s.v[a]);
-      E.damping -= 0.5 * (s.f_book[a] + Fd).dot(dx);
+      if (E.on) {
+        E.damping -= 0.5 * (s.f_book[a] + Fd).dot(dx);
+        s.f_book[a] = Fd;
+      }
       E.body += F_body.dot(dx);
-      s.f_book[a] = Fd;
       const Vec3 v_new = s.v[a] + dt * s.inv_m[a] * (F + Fd);
       kinetic += 0.5 * s.v[a].dot(v_new) / s.inv_m[a];
       s.v[a] = v_new;
     }
-    const Vec3 dtheta = dt * s.w[a];
-    if (s.fixed[a] & kFixRotation) {
-      E.boundary -= 0.5 * (s.m_book[a] + s.t[a]).dot(dtheta);
-      s.m_book[a] = s.t[a];
-      kinetic += 0.5 * s.w[a].squaredNorm() / s.inv_I[a];
-    } else {
-      const Vec3 M = s.t[a] + s.m_applied[a];
-      const Vec3 Md = local_damping(s.damping, M, s.w[a]);
-      E.damping -= 0.5 * (s.m_book[a] + Md).dot(dtheta);
-      E.body += s.m_applied[a].dot(dtheta);
-      s.m_book[a] = Md;
-      const Vec3 w_new = s.w[a] + dt * s.inv_I[a] * (M + Md);
-      kinetic += 0.5 * s.w[a].dot(w_new) / s.inv_I[a];
-      s.w[a] = w_new;
+    // Without a spin source every torque is rounding only and w stays zero (can_spin).
+    if (sim.rotation) {
+      const Vec3 dtheta = dt * s.w[a];
+      if (s.fixed[a] & kFixRotation) {
+        E.boundary -= 0.5 * (s.m_book[a] + s.t[a]).dot(dtheta);
+        s.m_book[a] = s.t[a];
+        kinetic += 0.5 * s.w[a].squaredNorm() / s.inv_I[a];
+      } else {
+        const Vec3 M = s.t[a] + s.m_applied[a];
+        const Vec3 Md = local_damping(s.damping, M, s.w[a]);
+        if (E.on) {
+          E.damping -= 0.5 * (s.m_book[a] + Md).dot(dtheta);
+          s.m_book[a] = Md;
+        }
+        E.body += s.m_applied[a].dot(dtheta);
+        const Vec3 w_new = s.w[a] + dt * s.inv_I[a] * (M + Md);
+        kinetic += 0.5 * s.w[a].dot(w_new) / s.inv_I[a];
+        s.w[a] = w_new;
+      }
     }
     s.x[a] += dt * s.v[a];
     // A ball that moves more than its radius in one step has left the regime the contact
     // detection and the time step assume: the run is unstable (or the scene is wrong).
-    if (!(dt * dt * s.v[a].squaredNorm() <= s.r[a] * s.r[a]))
-      throw std::runtime_error(
-          "unstable: ball " + std::to_string(a) + " moved more than its radius in one step (" +
-          std::to_string(dt * s.v[a].norm()) + " m) at step " + std::to_string(s.step) +
-          "; lower run.dt_safety (or run.dt), or check stiffnesses, masses and initial overlaps");
+    if (moved_too_far(s.v[a], dt, s.r[a])) {
+      if (!finite(s.v[a]) || !finite(s.w[a]))
+        diverged(s, DivergenceCause::non_finite, Index(a), "has a non-finite velocity", kLowerDt);
+      diverged(s, DivergenceCause::moved_too_far, Index(a),
+               "moved " + num(dt * s.v[a].norm() / s.r[a]) + " of its radius in one step", kLowerDt);
+    }
   }
   for (Wall& W : s.walls) {
     E.boundary += 0.5 * (W.force_prev + W.force).dot(dt * W.velocity_prev);
     W.point += dt * W.velocity;
     W.force_prev = W.force;
     W.velocity_prev = W.velocity;
+    if (!finite(W.point))
+      diverged(s, DivergenceCause::non_finite, -1, "wall '" + W.name + "' moved to a non-finite position",
+               "check the stage's servo settings (servo_gain, servo_max_speed) and the wall stiffnesses");
   }
   E.kinetic = kinetic;
-  if (!std::isfinite(kinetic))
-    throw std::runtime_error("unstable: the kinetic energy became non-finite at step " +
-                             std::to_string(s.step) +
-                             "; lower run.dt_safety (or run.dt) and check stiffnesses and masses");
+  if (!std::isfinite(kinetic)) {
+    const Index a = first_non_finite(s);
+    diverged(s, DivergenceCause::non_finite, a,
+             a >= 0 ? "has a non-finite state" : "the kinetic energy became non-finite", kLowerDt);
+  }
   if (sim.restart_ledger) {
     refresh_stored_energy(sim);
     E.restart();
     sim.restart_ledger = false;
+  }
+  if (energy_grew(E)) {
+    Index fastest = 0;  // the ball holding the most kinetic energy
+    for (std::size_t a = 1; a < N; ++a)
+      if (s.v[a].squaredNorm() / s.inv_m[a] > s.v[fastest].squaredNorm() / s.inv_m[fastest]) fastest = Index(a);
+    diverged(s, DivergenceCause::energy_growth, fastest,
+             "is the fastest while the kinetic energy, |" + num(E.kinetic) + "| J, exceeds " +
+                 num(kEnergyMargin) + " times the energy put in since the stage began (" +
+                 num(energy_input(E)) + " J)",
+             kLowerDt);
   }
   ++s.step;
   s.time += dt;

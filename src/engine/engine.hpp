@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "energy/energy_ledger.hpp"
+#include "engine/divergence.hpp"
 #include "engine/scene.hpp"
 #include "neighbors/neighbor_grid.hpp"
 
@@ -33,8 +34,22 @@ struct Simulation {
   EnergyLedger ledger;
   VerletState verlet;
   std::vector<BreakRecord> breaks;  // every break since the run began
-  bool restart_ledger = false;      // set by a stage: restart the ledger at the end of this step
+  // Set by a stage: restart the ledger at the end of this step. A new simulation starts it at
+  // the end of its first step, so the divergence test always has a reference.
+  bool restart_ledger = true;
+  // Skips (issue 7): parts of the step a scene cannot need. Each skipped part would contribute
+  // exactly nothing; false computes everything (the tests compare the two).
+  bool allow_skips = true;
+  bool rotation = true;  // integrate spins: decided from can_spin() when the ledger restarts
+  // Overlap limit of the divergence test, fraction of the smaller radius (overlap_limit() of
+  // the deepest overlap at the ledger restart).
+  double overlap_limit = kMaxOverlapGrowth;
 };
+
+// True if anything can make a ball spin: contact friction (ball-ball under the current stage,
+// or ball-wall), intact bonds, applied moments, or a ball spinning already. When false every
+// torque is zero up to the rounding of the normal force's arm, and spins are left at zero.
+bool can_spin(const Scene& s);
 
 // Contact parameters of a ball pair under the scene's current stage friction.
 LinearContactParams pair_params(const Scene& s, Index i, Index j);
@@ -56,7 +71,9 @@ void compute_forces(Simulation& sim);
 // do not sum them).
 void refresh_stored_energy(Simulation& sim);
 // Books the works of [n-1, n], moves velocities to n+1/2, positions and walls to n+1.
-// Throws std::runtime_error naming the step if the state went non-finite.
+// Throws Diverged (engine/divergence.hpp) naming the step, the ball, the cause and the remedy
+// if the state went non-finite, a ball moved more than its radius, the kinetic energy exceeds
+// the energy put in, an overlap passed overlap_limit or a ball went through a wall.
 void advance(Simulation& sim);
 // One free step: neighbours, forces, advance. Stage drivers set wall velocities in between.
 void step(Simulation& sim);

@@ -53,6 +53,7 @@ Simulation build_simulation(const SceneSpec& spec, BuildReport* report) {
   s.gravity = vec(spec.run.gravity);
   s.damping = spec.run.local_damping;
   s.density_scaling = spec.run.density_scaling;
+  sim.ledger.on = spec.output.energy;
   for (const BondMaterialSpec& b : spec.bond_materials)
     s.bond_params.push_back({b.kn, b.ks, b.normal_strength, b.shear_strength, b.breakable});
 

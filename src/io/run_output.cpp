@@ -60,14 +60,18 @@ void RunOutput::check_psd() {
 void RunOutput::history_row(const Row& r) {
   const EnergyLedger& E = r.E;
   std::fprintf(history_,
-               "%lld,%.17g,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%lld,%.17g,%.17g,%.17g,%lld,"
-               "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
+               "%lld,%.17g,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%lld,%.17g,%.17g,%.17g,%lld,",
                (long long)r.step, r.time, r.stage.c_str(), r.axial_strain, r.volumetric_strain,
                r.sigma_1, r.sigma_3, r.q, r.p, r.stress_ratio, (long long)r.bonds_intact,
                r.bond_broken_ratio, r.breakage_index, r.breakage_index_hardin,
-               (long long)r.fragments, E.boundary, E.body, E.strain - E.strain0, E.bond - E.bond0,
-               E.friction, E.kinetic - E.kinetic0, E.damping, E.bond_released,
-               E.contact_released, E.residual(), E.paper_damping());
+               (long long)r.fragments);
+  if (E.on)
+    std::fprintf(history_, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
+                 E.boundary, E.body, E.strain - E.strain0, E.bond - E.bond0, E.friction,
+                 E.kinetic - E.kinetic0, E.damping, E.bond_released, E.contact_released,
+                 E.residual(), E.paper_damping());
+  else  // [output] energy = false: the eleven energy columns are there, empty
+    std::fprintf(history_, ",,,,,,,,,,\n");
   check(history_, "history.csv");
 }
 

@@ -134,6 +134,7 @@ struct OutputSpec {
   double frames_every_strain = 0.0;      // axial strain between frames (triaxial), 0: none
   std::vector<double> psd_at_strain;     // axial strains of psd.csv snapshots
   std::int64_t checkpoint_every = 0;     // steps between checkpoints, 0: none (issue 8)
+  bool energy = true;                    // book the energy ledger (SPEC 7); false: columns empty
 };
 
 struct SceneSpec {

@@ -335,7 +335,7 @@ class SceneReader {
   void read_output(const toml::table* t) {
     if (!t) return;
     const Section s(*t, file_, {"history_every", "frames_every", "frames_every_strain", "psd_at_strain",
-                                "checkpoint_every"}, "output");
+                                "checkpoint_every", "energy"}, "output");
     OutputSpec& o = spec_.output;
     o.history_every = s.integer("history_every", 1, INT64_MAX, o.history_every);
     o.frames_every = s.integer("frames_every", 0, INT64_MAX, o.frames_every);
@@ -346,6 +346,7 @@ class SceneReader {
         s.fail_at(*s.find("psd_at_strain"), "psd_at_strain", "element " + std::to_string(e) +
                   " is not above the one before", "axial strains in [0, 1], strictly increasing");
     o.checkpoint_every = s.integer("checkpoint_every", 0, INT64_MAX, o.checkpoint_every);
+    o.energy = s.boolean("energy", o.energy);
     if (o.checkpoint_every > 0)
       s.fail_at(*s.find("checkpoint_every"), "checkpoint_every",
                 "checkpoints are not yet supported (issue 8)", "0");

@@ -54,7 +54,7 @@ Fragments scene_fragments(const Scene& s) {
 
 Row measure(Simulation& sim, const std::string& stage, const StageReference& ref,
             const Fragments& now) {
-  refresh_stored_energy(sim);
+  if (sim.ledger.on) refresh_stored_energy(sim);
   const Scene& s = sim.scene;
   Row row;
   row.step = s.step - 1;

@@ -1,8 +1,9 @@
 // Benchmark (not a test): ns per ball-step of the whole engine step (neighbours, contacts,
 // bonds, walls, integration, ledger) on a dense pack of frictional balls pressed by walls.
-//   bench_engine [n_per_edge=31] [steps=1000] [repeats=5] [press=0.01]
+//   bench_engine [n_per_edge=31] [steps=1000] [repeats=5] [press=0.01] [energy=1]
 // 31^3 = 29,791 balls of radius 0.4-0.5 mm on a cubic lattice of spacing 0.9 mm, friction 0.5, damping
-// 0.7, the six walls closing at 0.05 m/s each; prints every repeat and the median.
+// 0.7, the six walls closing at 0.05 m/s each; prints every repeat and the median. energy=0 runs
+// with [output] energy = false (no dissipation bookkeeping: the ledger's cost by difference).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -20,6 +21,7 @@ int main(int argc, char** argv) {
   const int repeats = argc > 3 ? std::atoi(argv[3]) : 5;
   const double press_fraction = argc > 4 ? std::atof(argv[4]) : 0.01;  // of the box edge
   SceneSpec spec;
+  spec.output.energy = argc > 5 ? std::atoi(argv[5]) != 0 : true;
   spec.path = "<dense pack>";
   spec.run.dt_safety = 0.8;
   spec.run.local_damping = 0.7;
