@@ -137,6 +137,7 @@ struct OutputSpec {
   // many minutes of wall time, whichever comes first; 0: never (a stop signal still writes one).
   std::int64_t checkpoint_every = 0;     // steps
   double checkpoint_minutes = 0.0;       // minutes of wall time
+  bool energy = true;                    // book the energy ledger (SPEC 7); false: columns empty
 };
 
 struct SceneSpec {

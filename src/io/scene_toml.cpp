@@ -429,7 +429,7 @@ class SceneReader {
   void read_output(const toml::table* t) {
     if (!t) return;
     const Section s(*t, file_, {"history_every", "frames_every", "frames_every_strain", "psd_at_strain",
-                                "checkpoint_every", "checkpoint_minutes"}, "output");
+                                "checkpoint_every", "checkpoint_minutes", "energy"}, "output");
     OutputSpec& o = spec_.output;
     o.history_every = s.integer("history_every", 1, INT64_MAX, o.history_every);
     o.frames_every = s.integer("frames_every", 0, INT64_MAX, o.frames_every);
@@ -441,6 +441,7 @@ class SceneReader {
                   " is not above the one before", "axial strains in [0, 1], strictly increasing");
     o.checkpoint_every = s.integer("checkpoint_every", 0, INT64_MAX, o.checkpoint_every);
     o.checkpoint_minutes = s.number("checkpoint_minutes", kNonNegative, o.checkpoint_minutes);
+    o.energy = s.boolean("energy", o.energy);
   }
 
   const std::string& file_;
