@@ -25,14 +25,14 @@ static_assert(sizeof(Pair) == 104, "update visit(Pair) in checkpoint.cpp");
 static_assert(sizeof(WallPair) == 96, "update visit(WallPair) in checkpoint.cpp");
 static_assert(sizeof(BondState) == 152, "update visit(BondState) in checkpoint.cpp");
 static_assert(sizeof(BondParams) == 40, "update visit(BondParams) in checkpoint.cpp");
-static_assert(sizeof(EnergyLedger) == 12 * 8, "update visit(EnergyLedger) in checkpoint.cpp");
-static_assert(sizeof(Row) == 240, "update visit(Row) in checkpoint.cpp");
+static_assert(sizeof(EnergyLedger) == 13 * 8, "update visit(EnergyLedger) in checkpoint.cpp");
+static_assert(sizeof(Row) == 248, "update visit(Row) in checkpoint.cpp");
 static_assert(sizeof(Wall) == 208, "update visit(Wall) in checkpoint.cpp");
 static_assert(sizeof(Scene) == 640, "update visit(Scene) in checkpoint.cpp");
-static_assert(sizeof(Simulation) == 952, "update visit(Simulation) in checkpoint.cpp");
+static_assert(sizeof(Simulation) == 968, "update visit(Simulation) in checkpoint.cpp");
 static_assert(sizeof(BreakRecord) == 64, "update visit(Simulation)'s breaks in checkpoint.cpp");
-static_assert(sizeof(RunProgress) == 400, "update visit(RunProgress) in checkpoint.cpp");
-static_assert(sizeof(StageResult) == 328, "update visit(StageResult) in checkpoint.cpp");
+static_assert(sizeof(RunProgress) == 408, "update visit(RunProgress) in checkpoint.cpp");
+static_assert(sizeof(StageResult) == 336, "update visit(StageResult) in checkpoint.cpp");
 static_assert(sizeof(Fragment) == 24, "update visit(RunProgress)'s fragments in checkpoint.cpp");
 static_assert(sizeof(OutputCursor) == 80, "update visit(OutputCursor) in checkpoint.cpp");
 
@@ -139,7 +139,7 @@ template <class A, class S> void visit_wall(A& a, S& w) {
   a(w.force); a(w.force_prev); a(w.velocity_prev); a(w.contacts);
 }
 template <class A, class S> void visit_ledger(A& a, S& e) {
-  a(e.boundary); a(e.body); a(e.friction); a(e.damping); a(e.bond_released); a(e.contact_released);
+  a(e.on); a(e.boundary); a(e.body); a(e.friction); a(e.damping); a(e.bond_released); a(e.contact_released);
   a(e.strain); a(e.bond); a(e.kinetic); a(e.strain0); a(e.bond0); a(e.kinetic0);
 }
 template <class A, class S> void visit_row(A& a, S& r) {
@@ -166,7 +166,7 @@ template <class A, class S> void visit_simulation(A& a, S& sim) {
   a.seq(sim.breaks, [&](auto& b) {
     a(b.step); a(b.time); a(b.bond); a(b.i); a(b.j); a(b.mode); a(b.position); a(b.energy);
   });
-  a(sim.restart_ledger);
+  a(sim.restart_ledger); a(sim.allow_skips); a(sim.rotation); a(sim.overlap_limit);
 }
 template <class A, class S> void visit_result(A& a, S& r) {
   a(r.name); a(r.friction); a(r.steps); a(r.dt); a(r.seconds); a(r.bonds_intact_at_start);

@@ -356,7 +356,12 @@ class SceneReader {
       st.platen_velocity = s.number("platen_velocity", kPositive, st.platen_velocity);
       st.axial_strain = s.number("axial_strain", kOpenUnit, st.axial_strain);
       st.servo_gain = s.number("servo_gain", kUpperUnit, st.servo_gain);
-      st.servo_max_speed = s.number("servo_max_speed", kPositive, st.servo_max_speed);
+      // Shearing: the lateral walls must keep up with the dilating specimen, whose sides move at
+      // up to about the platens' speed (measured on the default scene: 0.095 m/s at 0.05 m/s
+      // platens); capped at 0.1 m/s they fell behind and sigma_3 strayed 4.7% from its target,
+      // at 10x the platen speed it stays within 0.34% (README, "Speed and limits").
+      const double cap = st.kind == StageKind::triaxial ? 10.0 * st.platen_velocity : st.servo_max_speed;
+      st.servo_max_speed = s.number("servo_max_speed", kPositive, cap);
       if (st.kind == StageKind::isotropic) st.unbreakable_bonds = s.boolean("unbreakable_bonds", false);
       spec_.stages.push_back(st);
     }

@@ -541,3 +541,16 @@ RC_GTEST_PROP(SceneToml, OverlapCheckMatchesBruteForce, ()) {
 
 }  // namespace
 }  // namespace crumble
+
+TEST(SceneToml, ShearingServoCapFollowsThePlatens) {
+  // The lateral walls' cap defaults to 10 x the platen speed in a triaxial stage (they must keep
+  // up with the dilating specimen), the isotropic stage keeps 0.1 m/s; a given value wins.
+  const std::string scene = std::string(CRUMBLE_SOURCE_DIR) + "/scenes/small_triaxial.toml";
+  crumble::SceneSpec s = crumble::read_scene(scene, {});
+  EXPECT_EQ(s.stages[0].servo_max_speed, 0.1);
+  EXPECT_EQ(s.stages[1].servo_max_speed, 10.0 * 0.05);
+  s = crumble::read_scene(scene, {"stage.shear.platen_velocity=0.02"});
+  EXPECT_EQ(s.stages[1].servo_max_speed, 10.0 * 0.02);
+  s = crumble::read_scene(scene, {"stage.shear.servo_max_speed=0.3"});
+  EXPECT_EQ(s.stages[1].servo_max_speed, 0.3);
+}
