@@ -63,6 +63,15 @@ std::string json_string(const std::string& text) {
   return out + "\"";
 }
 
+// A JSON number to 17 digits, or null where the quantity was not computed (ledger off).
+std::string number_or_null(bool known, double x) {
+  if (!known) return "null";
+  std::ostringstream o;
+  o.precision(17);
+  o << x;
+  return o.str();
+}
+
 const char* kind_name(StageKind k) {
   return k == StageKind::free ? "free" : k == StageKind::isotropic ? "isotropic" : "triaxial";
 }
@@ -161,7 +170,8 @@ std::string summary_json(const SceneSpec& spec, const std::string& hash, const S
       << ", \"volumetric_strain\": " << r.last.volumetric_strain << ", \"q\": " << r.last.q << ", \"p\": " << r.last.p
       << ", \"bond_broken_ratio\": " << r.last.bond_broken_ratio << ", \"breakage_index\": " << r.last.breakage_index
       << ", \"breakage_index_hardin\": " << r.last.breakage_index_hardin
-      << ", \"energy_residual\": " << r.last.E.residual() << ", \"E_boundary\": " << r.last.E.boundary << "}}";
+      << ", \"energy_residual\": " << number_or_null(r.last.E.on, r.last.E.residual())
+      << ", \"E_boundary\": " << number_or_null(r.last.E.on, r.last.E.boundary) << "}}";
   }
   j << "\n  ],\n  \"state_hash\": \"" << hex(state_hash(s)) << "\"\n}\n";
   return j.str();

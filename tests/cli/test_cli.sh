@@ -34,6 +34,12 @@ for f in history.csv summary.json final.csv breaks.csv psd.csv; do
 done
 [ "$(wc -l < "$work/impact/final.csv")" -eq 3 ] || fail "final.csv should have a header and 2 balls"
 
+# The ledger off ([output] energy = false): the energy columns are empty and the summary says
+# null rather than a number that was never computed.
+"$crumble" run "$src/scenes/two_ball_impact.toml" --out "$work/noenergy" --set output.energy=false > "$work/out" 2>&1 || fail "run with the ledger off failed"
+grep -q '"energy_residual": null' "$work/noenergy/summary.json" || fail "summary gives a residual with the ledger off"
+awk -F, 'NR > 1 && $16 != "" { bad = 1 } END { exit bad }' "$work/noenergy/history.csv" || fail "E_boundary written with the ledger off"
+
 # SIGTERM part-way: exit 130, summary says interrupted, every history row complete (26 fields).
 "$crumble" run "$src/scenes/small_triaxial.toml" --out "$work/sig" > "$work/sig.log" 2>&1 &
 pid=$!
