@@ -130,14 +130,13 @@ PairKinematics kinematics(const Scene& s, Index i, Index j) {
   return {s.x[i], s.x[j], s.v[i], s.v[j], s.w[i], s.w[j], s.r[i], s.r[j]};
 }
 
-}  // namespace
-
-void compute_forces(Simulation& sim) {
-  Scene& s = sim.scene;
-  EnergyLedger& E = sim.ledger;
-  const std::size_t N = s.size();
-  for (std::size_t a = 0; a < N; ++a) { s.f[a].setZero(); s.t[a].setZero(); }
-
+// flatten (here and below): the kernels and their helpers inline into the loops; out of
+// line, g++ -O2 passes the kinematics and the results through memory at every call. Inlining
+// is value-neutral (-ffp-contract=off, SSE2): about 4% faster on the bonded peer scene
+// (validation/bench/README.md). Splitting each loop into a compute pass storing per-pair
+// forces and an in-order scatter pass measured 2-3% slower than these fused loops (the stored
+// forces add memory traffic and the scalar kernels do not vectorise).
+[[gnu::flatten]] void contact_pass(Scene& s, EnergyLedger& E) {
   for (Pair& p : s.pairs) {
     const double R = s.r[p.i] + s.r[p.j];
     if ((s.x[p.j] - s.x[p.i]).squaredNorm() < R * R) {
@@ -151,7 +150,19 @@ void compute_forces(Simulation& sim) {
       p.state = ContactState{};
     }
   }
+}
 
+// Out of line (and so not flattened into bond_pass): breaks are rare.
+[[gnu::noinline]] void record_break(Simulation& sim, std::size_t b, const BondResult& F) {
+  const Scene& s = sim.scene;
+  const Bond& B = s.bonds[b];
+  sim.ledger.bond_released += F.released;
+  sim.breaks.push_back({s.step, s.time, Index(b), B.i, B.j, F.broke,
+                        0.5 * (s.x[B.i] + s.x[B.j]), F.released});
+}
+
+[[gnu::flatten]] void bond_pass(Simulation& sim) {
+  Scene& s = sim.scene;
   for (std::size_t b = 0; b < s.bonds.size(); ++b) {
     Bond& B = s.bonds[b];
     if (!B.state.intact) continue;
@@ -159,15 +170,15 @@ void compute_forces(Simulation& sim) {
     q.breakable = q.breakable && !s.suspend_breakage;
     const BondResult F = bond_parallel_step(q, B.state, kinematics(s, B.i, B.j), s.dt);
     if (F.broke != BreakMode::none) {
-      E.bond_released += F.released;
-      sim.breaks.push_back({s.step, s.time, Index(b), B.i, B.j, F.broke,
-                            0.5 * (s.x[B.i] + s.x[B.j]), F.released});
+      record_break(sim, b, F);
       continue;
     }
     s.f[B.i] += F.Fi; s.f[B.j] += F.Fj;
     s.t[B.i] += F.Ti; s.t[B.j] += F.Tj;
   }
+}
 
+[[gnu::flatten]] void wall_pass(Scene& s, EnergyLedger& E) {
   for (Wall& W : s.walls) { W.force.setZero(); W.contacts = 0; }
   for (WallPair& p : s.wall_pairs) {
     Wall& W = s.walls[std::size_t(p.wall)];
@@ -187,6 +198,20 @@ void compute_forces(Simulation& sim) {
       p.state = ContactState{};
     }
   }
+}
+
+}  // namespace
+
+void compute_forces(Simulation& sim) {
+  Scene& s = sim.scene;
+  EnergyLedger& E = sim.ledger;
+  const std::size_t N = s.size();
+  for (std::size_t a = 0; a < N; ++a) { s.f[a].setZero(); s.t[a].setZero(); }
+
+  // The order of the sums onto each ball: contacts, then bonds, each in (i, j) order, then walls.
+  contact_pass(s, E);
+  bond_pass(sim);
+  wall_pass(s, E);
 }
 
 void refresh_stored_energy(Simulation& sim) {
