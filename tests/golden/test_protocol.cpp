@@ -19,12 +19,7 @@ namespace {
 // paper's materials, compressed to 1 MPa so that bonds break early in shearing.
 SceneSpec small_specimen(bool breakable) {
   SceneSpec s = test::small_specimen_spec(12, 8.33e-3, breakable, 3);
-  StageSpec iso;
-  iso.name = "isotropic";
-  iso.kind = StageKind::isotropic;
-  iso.confining_stress = 1.0e6;
-  iso.friction = 0.01;
-  iso.unbreakable_bonds = true;
+  StageSpec iso = test::isotropic_prep_stage(1.0e6);
   s.stages.push_back(iso);
   s.output.history_every = 200;
   return s;

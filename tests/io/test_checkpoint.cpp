@@ -86,12 +86,7 @@ void check_resume(const SceneSpec& spec, const Recorded& straight, const std::ve
 // breaks bonds, with stage friction.
 SceneSpec crushing_spec() {
   SceneSpec s = test::small_specimen_spec(8, 7.3e-3, true, 5);
-  StageSpec iso;
-  iso.name = "isotropic";
-  iso.kind = StageKind::isotropic;
-  iso.confining_stress = 1.0e6;
-  iso.friction = 0.01;
-  iso.unbreakable_bonds = true;
+  StageSpec iso = test::isotropic_prep_stage(1.0e6);
   iso.unbalanced_ratio = 1e-2;  // a looser equilibrium than the paper's: a shorter test
   StageSpec shear;
   shear.name = "shear";

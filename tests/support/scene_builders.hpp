@@ -38,6 +38,18 @@ inline StageSpec free_stage(std::int64_t steps) {
   return s;
 }
 
+// The preparation stage of SPEC 5 at the confining stress: isotropic compression at contact
+// friction 0.01 with unbreakable bonds (SPEC 4's remedy for the exo-sphere overlaps).
+inline StageSpec isotropic_prep_stage(double confining_stress) {
+  StageSpec s;
+  s.name = "isotropic";
+  s.kind = StageKind::isotropic;
+  s.confining_stress = confining_stress;
+  s.friction = 0.01;
+  s.unbreakable_bonds = true;
+  return s;
+}
+
 // n^3 balls of radius r on a jittered lattice in a closed box of six walls, random velocities
 // up to v_max (seeded), so that they collide with each other and with the walls.
 inline SceneSpec gas_in_box(int n, double r, double v_max, double friction, double damping,
