@@ -10,25 +10,32 @@
 // - the second uses the Cayley (rational) rotation by 2 atan(theta/2) = theta + O(theta^3),
 //   with theta = 1/2 (w_i + w_j) . n dt, a rotation angle that is tiny per step.
 #pragma once
-#include "core/vec.hpp"
+#include "core/lanes.hpp"
 
 namespace crumble {
 
 // v: a vector in the old plane (v . n_old = 0); n_old, n_new: unit normals;
 // twist_angle: rotation about n_new (rad, right-handed).
 // Returns v carried onto the new plane, its normal component removed to stop rounding drift.
+// Written over lanes (core/lanes.hpp) so the bond kernel can carry two bonds at once.
+template <class T>
+inline V3<T> rotate_onto_plane(const V3<T>& v, const V3<T>& n_old, const V3<T>& n_new,
+                               T twist_angle) {
+  const T c = dot(n_old, n_new);
+  const V3<T> k = cross(n_old, n_new);
+  const V3<T> tilted = c * v + cross(k, v) + k * (dot(k, v) / (T(1.0) + c));
+  // Normals cannot flip by more than 120 degrees in one step of a valid run; beyond that
+  // (and at c = -1, where the division is 1/0) the tilt is left out.
+  const V3<T> r = select(c > T(-0.5), tilted, v);
+  const T t = T(0.5) * twist_angle;  // Cayley: cos = (1-t^2)/(1+t^2), sin = 2t/(1+t^2)
+  const T inv = T(1.0) / (T(1.0) + t * t);
+  const V3<T> r2 = ((T(1.0) - t * t) * inv) * r + (T(2.0) * t * inv) * cross(n_new, r);
+  return r2 - n_new * dot(n_new, r2);
+}
+
 inline Vec3 rotate_onto_plane(const Vec3& v, const Vec3& n_old, const Vec3& n_new,
                               double twist_angle) {
-  const double c = n_old.dot(n_new);
-  Vec3 r = v;
-  if (c > -0.5) {  // normals cannot flip by more than 120 degrees in one step of a valid run
-    const Vec3 k = n_old.cross(n_new);
-    r = c * v + k.cross(v) + k * (k.dot(v) / (1.0 + c));
-  }
-  const double t = 0.5 * twist_angle;  // Cayley: cos = (1-t^2)/(1+t^2), sin = 2t/(1+t^2)
-  const double inv = 1.0 / (1.0 + t * t);
-  r = ((1.0 - t * t) * inv) * r + (2.0 * t * inv) * n_new.cross(r);
-  return r - n_new * n_new.dot(r);
+  return rotate_onto_plane(V3<double>(v), V3<double>(n_old), V3<double>(n_new), twist_angle).vec();
 }
 
 }  // namespace crumble

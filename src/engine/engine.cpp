@@ -163,20 +163,51 @@ PairKinematics kinematics(const Scene& s, Index i, Index j) {
                         0.5 * (s.x[B.i] + s.x[B.j]), F.released});
 }
 
+// One bond's outcome: a break is booked, else the forces are added to both balls.
+inline void apply_bond(Simulation& sim, std::size_t b, const BondResult& F) {
+  Scene& s = sim.scene;
+  const Bond& B = s.bonds[b];
+  if (F.broke != BreakMode::none) {
+    record_break(sim, b, F);
+    return;
+  }
+  s.f[B.i] += F.Fi; s.f[B.j] += F.Fj;
+  s.t[B.i] += F.Ti; s.t[B.j] += F.Tj;
+}
+
+BondParams bond_params_now(const Scene& s, const Bond& B) {
+  BondParams q = s.bond_params[std::size_t(B.material)];
+  q.breakable = q.breakable && !s.suspend_breakage;
+  return q;
+}
+
+// The intact bonds two at a time through the two-lane kernel (core/lanes.hpp), the last odd
+// one alone; the outcomes are applied in bond order, so the sums onto each ball are those of
+// a one-at-a-time loop, bit for bit (bond_parallel_step2). Two lanes halve the
+// waits on the kernel's sqrt/division chain: 0.6x the time of the one-bond loop
+// (validation/bench/README.md).
 [[gnu::flatten]] void bond_pass(Simulation& sim) {
   Scene& s = sim.scene;
-  for (std::size_t b = 0; b < s.bonds.size(); ++b) {
-    Bond& B = s.bonds[b];
-    if (!B.state.intact) continue;
-    BondParams q = s.bond_params[std::size_t(B.material)];
-    q.breakable = q.breakable && !s.suspend_breakage;
-    const BondResult F = bond_parallel_step(q, B.state, kinematics(s, B.i, B.j), s.dt);
-    if (F.broke != BreakMode::none) {
-      record_break(sim, b, F);
-      continue;
+  const std::size_t nb = s.bonds.size();
+  auto next_intact = [&](std::size_t b) {
+    while (b < nb && !s.bonds[b].state.intact) ++b;
+    return b;
+  };
+  for (std::size_t b0 = next_intact(0); b0 < nb;) {
+    Bond& B0 = s.bonds[b0];
+    const BondParams q0 = bond_params_now(s, B0);
+    const std::size_t b1 = next_intact(b0 + 1);
+    if (b1 == nb) {
+      apply_bond(sim, b0, bond_parallel_step(q0, B0.state, kinematics(s, B0.i, B0.j), s.dt));
+      break;
     }
-    s.f[B.i] += F.Fi; s.f[B.j] += F.Fj;
-    s.t[B.i] += F.Ti; s.t[B.j] += F.Tj;
+    Bond& B1 = s.bonds[b1];
+    const BondResult2 F = bond_parallel_step2(q0, B0.state, kinematics(s, B0.i, B0.j),
+                                              bond_params_now(s, B1), B1.state,
+                                              kinematics(s, B1.i, B1.j), s.dt);
+    apply_bond(sim, b0, F.first);
+    apply_bond(sim, b1, F.second);
+    b0 = next_intact(b1 + 1);
   }
 }
 

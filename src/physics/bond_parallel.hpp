@@ -18,6 +18,7 @@
 #include <cstdint>
 
 #include "core/contact_frame.hpp"
+#include "core/lanes.hpp"
 #include "core/pair_kinematics.hpp"
 #include "core/vec.hpp"
 
@@ -99,27 +100,51 @@ inline double bond_energy(const BondParams& p, const BondState& s) {
                 s.Mbn * s.Mbn / (p.ks_bar * s.J) + s.Mbs.squaredNorm() / (p.kn_bar * s.I));
 }
 
-// One step of the bond (SPEC 3). Order: new frame, rotation of the stored shear force and
-// bending moment onto it, increments from the relative motion over the step, failure, forces.
-// flatten: g++ -O2 otherwise leaves the two rotate_onto_plane calls out of line; inlined they
-// can share work (about 10% faster, and value-neutral under -ffp-contract=off).
-[[gnu::flatten]] inline BondResult bond_parallel_step(const BondParams& p, BondState& s,
-                                                      const PairKinematics& k, double dt) {
-  BondResult out{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), BreakMode::none, 0.0};
-  if (!s.intact) return out;
+// What one step of a bond reads and updates, one lane per bond (T = double: one bond;
+// T = Lane2: two bonds at once, core/lanes.hpp).
+template <class T>
+struct BondLanes {
+  T kn_A, ks_A;        // N/m: kn_bar A and ks_bar A
+  T ks_J, kn_I;        // N m/rad: ks_bar J (twisting) and kn_bar I (bending)
+  T inv_A, Rb_by_I, Rb_by_J;  // for the rim stresses
+  T Fbn, Mbn;          // the stored state of BondState
+  V3<T> Fbs, Mbs, n;
+};
 
+template <class T>
+struct PairLanes {
+  V3<T> xi, xj, vi, vj, wi, wj;
+  T Ri, Rj;
+};
+
+template <class T>
+struct BondLanesStep {
+  V3<T> Fj;              // N, force on j (i gets -Fj)
+  V3<T> Ti, Tj;          // N m, moments on i and j about their own centres
+  T sigma_max, tau_max;  // Pa, rim stresses after the update (failure check)
+  T dUn, dTn;            // m, rad: this step's opening and twist
+  V3<T> dUs, dTs;        // m, rad: this step's sliding and bending
+};
+
+// One step of the bond (SPEC 3). Order: new frame, rotation of the stored shear force and
+// bending moment onto it, increments from the relative motion over the step, forces, and the
+// stresses for the failure check that bond_parallel_step makes.
+template <class T>
+inline BondLanesStep<T> bond_lanes_step(BondLanes<T>& s, const PairLanes<T>& k, double dt) {
+  using std::abs;
+  BondLanesStep<T> out;
   // Frame at step n (SPEC 2). |xj - xi| > 0: bonded balls are never concentric.
-  const Vec3 d = k.xj - k.xi;
-  const double L = d.norm();  // m
-  const Vec3 n = d * (1.0 / L);
-  const double g = L - k.Ri - k.Rj;           // m, gap (negative: overlap)
-  const Vec3 xc = k.xi + (k.Ri + 0.5 * g) * n;  // m, contact point
-  const Vec3 ri = xc - k.xi;                  // m, arm of i
-  const Vec3 rj = xc - k.xj;                  // m, arm of j
+  const V3<T> d = k.xj - k.xi;
+  const T L = norm(d);  // m
+  const V3<T> n = d * (T(1.0) / L);
+  const T g = L - k.Ri - k.Rj;                  // m, gap (negative: overlap)
+  const V3<T> xc = k.xi + (k.Ri + T(0.5) * g) * n;  // m, contact point
+  const V3<T> ri = xc - k.xi;                   // m, arm of i
+  const V3<T> rj = xc - k.xj;                   // m, arm of j
 
   // Carry the stored tangential vectors onto the new plane: tilt from s.n to n, then twist by
   // the mean spin of the two balls about n over the step (PFC 4; core/contact_frame.hpp).
-  const double twist = 0.5 * (k.wi + k.wj).dot(n) * dt;  // rad
+  const T twist = T(0.5) * dot(k.wi + k.wj, n) * T(dt);  // rad
   s.Fbs = rotate_onto_plane(s.Fbs, s.n, n, twist);
   s.Mbs = rotate_onto_plane(s.Mbs, s.n, n, twist);
   s.n = n;
@@ -131,36 +156,93 @@ inline double bond_energy(const BondParams& p, const BondState& s) {
   // lever arms are half an increment long and the increment misses half the twist: each leaves
   // the ledger's trapezoidal work and the stored energy apart at first order in dt (measured,
   // tests/property/test_ledger_order.cpp). xc_mid - xi = ((Ri - Rj) n_mid + d_mid)/2.
-  const Vec3 d_mid = d - (0.5 * dt) * (k.vj - k.vi);       // m
-  const Vec3 n_mid = d_mid * (1.0 / d_mid.norm());          // the projection normal
-  const Vec3 ri_mid = 0.5 * ((k.Ri - k.Rj) * n_mid + d_mid);  // m, arm of i at mid-step
-  const Vec3 rj_mid = ri_mid - d_mid;                       // m, arm of j at mid-step
-  const Vec3 V = (k.vj + k.wj.cross(rj_mid)) - (k.vi + k.wi.cross(ri_mid));  // m/s
-  const double Vn = V.dot(n_mid);
-  const double dUn = Vn * dt;              // m, opening positive
-  const Vec3 dTheta = (k.wj - k.wi) * dt;  // rad, relative rotation of j
-  const double dTn = dTheta.dot(n_mid);    // rad, twist
+  const V3<T> d_mid = d - T(0.5 * dt) * (k.vj - k.vi);        // m
+  const V3<T> n_mid = d_mid * (T(1.0) / norm(d_mid));          // the projection normal
+  const V3<T> ri_mid = T(0.5) * ((k.Ri - k.Rj) * n_mid + d_mid);  // m, arm of i at mid-step
+  const V3<T> rj_mid = ri_mid - d_mid;                         // m, arm of j at mid-step
+  const V3<T> V = (k.vj + cross(k.wj, rj_mid)) - (k.vi + cross(k.wi, ri_mid));  // m/s
+  const T Vn = dot(V, n_mid);
+  out.dUn = Vn * T(dt);                       // m, opening positive
+  const V3<T> dTheta = (k.wj - k.wi) * T(dt);  // rad, relative rotation of j
+  out.dTn = dot(dTheta, n_mid);                // rad, twist
   // Sliding and bending lie in the mid plane; carried onto the end plane like the stored
   // vectors: the second half of the twist, then the half tilt by projection (both exact to
   // first order in the turn, which is all second order in the ledger needs).
-  auto onto_end_plane = [&](const Vec3& u_mid) {
-    const Vec3 u = u_mid + (0.5 * twist) * n.cross(u_mid);
-    return Vec3(u - n * n.dot(u));
+  auto onto_end_plane = [&](const V3<T>& u_mid) {
+    const V3<T> u = u_mid + (T(0.5) * twist) * cross(n, u_mid);
+    return u - n * dot(n, u);
   };
-  const Vec3 dUs = onto_end_plane((V - Vn * n_mid) * dt);  // m, sliding of j
-  const Vec3 dTs = onto_end_plane(dTheta - dTn * n_mid);   // rad, bending
+  out.dUs = onto_end_plane((V - Vn * n_mid) * T(dt));  // m, sliding of j
+  out.dTs = onto_end_plane(dTheta - out.dTn * n_mid);  // rad, bending
 
   // Increments (SPEC 3): each resists its own motion.
-  s.Fbn += (p.kn_bar * s.A) * dUn;
-  s.Fbs -= (p.ks_bar * s.A) * dUs;
-  s.Mbn -= (p.ks_bar * s.J) * dTn;
-  s.Mbs -= (p.kn_bar * s.I) * dTs;
+  s.Fbn = s.Fbn + s.kn_A * out.dUn;
+  s.Fbs = s.Fbs - s.ks_A * out.dUs;
+  s.Mbn = s.Mbn - s.ks_J * out.dTn;
+  s.Mbs = s.Mbs - s.kn_I * out.dTs;
 
-  // Failure (SPEC 3), checked after the update; a bond that fails carries nothing this step.
+  // Rim stresses (SPEC 3, as bond_sigma_max and bond_tau_max).
+  out.sigma_max = s.Fbn * s.inv_A + norm(s.Mbs) * s.Rb_by_I;
+  out.tau_max = norm(s.Fbs) * s.inv_A + abs(s.Mbn) * s.Rb_by_J;
+
+  // Force and moment on j, and their reactions on i (SPEC 3): tension pulls j back towards i.
+  out.Fj = -s.Fbn * n + s.Fbs;         // N, on j
+  const V3<T> Mj = s.Mbn * n + s.Mbs;  // N m, on j
+  out.Tj = cross(rj, out.Fj) + Mj;
+  out.Ti = cross(ri, -out.Fj) - Mj;
+  return out;
+}
+
+// The lanes of one bond and its balls.
+inline BondLanes<double> bond_lanes(const BondParams& p, const BondState& s) {
+  return {p.kn_bar * s.A, p.ks_bar * s.A, p.ks_bar * s.J, p.kn_bar * s.I, s.inv_A,
+          s.Rb_by_I, s.Rb_by_J, s.Fbn, s.Mbn, V3<double>(s.Fbs), V3<double>(s.Mbs), V3<double>(s.n)};
+}
+inline PairLanes<double> pair_lanes(const PairKinematics& k) {
+  return {V3<double>(k.xi), V3<double>(k.xj), V3<double>(k.vi), V3<double>(k.vj),
+          V3<double>(k.wi), V3<double>(k.wj), k.Ri, k.Rj};
+}
+inline void store(const BondLanes<double>& b, BondState& s) {
+  s.Fbn = b.Fbn; s.Mbn = b.Mbn; s.Fbs = b.Fbs.vec(); s.Mbs = b.Mbs.vec(); s.n = b.n.vec();
+}
+
+// The same for two bonds (lane 0 and lane 1).
+inline BondLanes<Lane2> bond_lanes(const BondParams& p0, const BondState& s0,
+                                   const BondParams& p1, const BondState& s1) {
+  const Lane2 kn = Lane2::of(p0.kn_bar, p1.kn_bar), ks = Lane2::of(p0.ks_bar, p1.ks_bar);
+  return {kn * Lane2::of(s0.A, s1.A), ks * Lane2::of(s0.A, s1.A), ks * Lane2::of(s0.J, s1.J),
+          kn * Lane2::of(s0.I, s1.I), Lane2::of(s0.inv_A, s1.inv_A),
+          Lane2::of(s0.Rb_by_I, s1.Rb_by_I), Lane2::of(s0.Rb_by_J, s1.Rb_by_J),
+          Lane2::of(s0.Fbn, s1.Fbn), Lane2::of(s0.Mbn, s1.Mbn), lanes(s0.Fbs, s1.Fbs),
+          lanes(s0.Mbs, s1.Mbs), lanes(s0.n, s1.n)};
+}
+inline PairLanes<Lane2> pair_lanes(const PairKinematics& a, const PairKinematics& b) {
+  return {lanes(a.xi, b.xi), lanes(a.xj, b.xj), lanes(a.vi, b.vi), lanes(a.vj, b.vj),
+          lanes(a.wi, b.wi), lanes(a.wj, b.wj), Lane2::of(a.Ri, b.Ri), Lane2::of(a.Rj, b.Rj)};
+}
+inline void store(const BondLanes<Lane2>& b, BondState& s0, BondState& s1) {
+  s0.Fbn = b.Fbn.lane0(); s0.Mbn = b.Mbn.lane0();
+  s0.Fbs = lane0(b.Fbs); s0.Mbs = lane0(b.Mbs); s0.n = lane0(b.n);
+  s1.Fbn = b.Fbn.lane1(); s1.Mbn = b.Mbn.lane1();
+  s1.Fbs = lane1(b.Fbs); s1.Mbs = lane1(b.Mbs); s1.n = lane1(b.n);
+}
+template <int lane>
+inline BondLanesStep<double> lane_of(const BondLanesStep<Lane2>& r) {
+  auto get = [](Lane2 a) { return lane == 0 ? a.lane0() : a.lane1(); };
+  auto get3 = [&](const V3<Lane2>& a) { return V3<double>(get(a.x), get(a.y), get(a.z)); };
+  return {get3(r.Fj), get3(r.Ti), get3(r.Tj), get(r.sigma_max), get(r.tau_max),
+          get(r.dUn), get(r.dTn), get3(r.dUs), get3(r.dTs)};
+}
+
+// The failure check and the result of one bond's step (s already updated by bond_lanes_step).
+// Failure (SPEC 3) is checked after the update, tensile first; a bond that fails carries
+// nothing this step.
+inline BondResult bond_outcome(const BondParams& p, BondState& s, const BondLanesStep<double>& r) {
+  BondResult out{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), BreakMode::none, 0.0};
   if (p.breakable) {
-    if (bond_sigma_max(s) >= p.sigma_c) {
+    if (r.sigma_max >= p.sigma_c) {
       out.broke = BreakMode::tensile;
-    } else if (bond_tau_max(s) >= p.tau_c) {
+    } else if (r.tau_max >= p.tau_c) {
       out.broke = BreakMode::shear;
     }
     if (out.broke != BreakMode::none) {
@@ -171,21 +253,46 @@ inline double bond_energy(const BondParams& p, const BondState& s) {
       // what the balls did not get back; releasing E_new instead would leave 1/2 F_new . d in
       // the residual at every break, an error of first order in dt. For a pure mode it equals
       // sqrt(E_old E_new); it is within one increment of the energy at the strength.
-      out.released = bond_energy(p, s) +
-                     0.5 * (-s.Fbn * dUn + s.Fbs.dot(dUs) + s.Mbn * dTn + s.Mbs.dot(dTs));
+      out.released = bond_energy(p, s) + 0.5 * (-s.Fbn * r.dUn + s.Fbs.dot(r.dUs.vec()) +
+                                                s.Mbn * r.dTn + s.Mbs.dot(r.dTs.vec()));
       s.intact = false;
       return out;
     }
   }
-
-  // Force and moment on j, and their reactions on i (SPEC 3): tension pulls j back towards i.
-  const Vec3 F = -s.Fbn * n + s.Fbs;  // N, on j
-  const Vec3 Mj = s.Mbn * n + s.Mbs;  // N m, on j
-  out.Fj = F;
-  out.Fi = -F;
-  out.Tj = rj.cross(F) + Mj;
-  out.Ti = ri.cross(-F) - Mj;
+  out.Fj = r.Fj.vec();
+  out.Fi = -out.Fj;
+  out.Tj = r.Tj.vec();
+  out.Ti = r.Ti.vec();
   return out;
+}
+
+// One step of one bond: the pure function the tests call; the engine runs the same kernel
+// two bonds at a time (engine.cpp, bond_pass), bit-identical.
+inline BondResult bond_parallel_step(const BondParams& p, BondState& s, const PairKinematics& k,
+                                     double dt) {
+  if (!s.intact)
+    return {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), BreakMode::none, 0.0};
+  BondLanes<double> b = bond_lanes(p, s);
+  const BondLanesStep<double> r = bond_lanes_step(b, pair_lanes(k), dt);
+  store(b, s);
+  return bond_outcome(p, s, r);
+}
+
+// Two bonds at once on the two lanes of the same kernel: bit for bit the results of two calls
+// of bond_parallel_step (tests/property/test_bond_parallel.cpp, TwoLanesAreTwoSingleSteps).
+// Faster because the chain of sqrt and divisions is waited on once per two bonds.
+struct BondResult2 {
+  BondResult first, second;
+};
+inline BondResult2 bond_parallel_step2(const BondParams& p0, BondState& s0, const PairKinematics& k0,
+                                       const BondParams& p1, BondState& s1, const PairKinematics& k1,
+                                       double dt) {
+  if (!s0.intact || !s1.intact)
+    return {bond_parallel_step(p0, s0, k0, dt), bond_parallel_step(p1, s1, k1, dt)};
+  BondLanes<Lane2> b = bond_lanes(p0, s0, p1, s1);
+  const BondLanesStep<Lane2> r = bond_lanes_step(b, pair_lanes(k0, k1), dt);
+  store(b, s0, s1);
+  return {bond_outcome(p0, s0, lane_of<0>(r)), bond_outcome(p1, s1, lane_of<1>(r))};
 }
 
 }  // namespace crumble

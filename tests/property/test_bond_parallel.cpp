@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <vector>
 
 #include "physics/bond_parallel.hpp"
@@ -482,6 +483,71 @@ RC_GTEST_PROP(BondParallel, RigidRotationCarriesTheStoredForces, ()) {
   RC_ASSERT((s.Fbs - Fs_ref).norm() <= dFs + round * F0);
   RC_ASSERT(std::abs(s.Mbn - Mbn0) <= round * M0);  // wj - wi = 0 exactly: no moment increment
   RC_ASSERT((s.Mbs - Ms_ref).norm() <= round * M0);
+}
+
+// The engine steps bonds two at a time (bond_parallel_step2, core/lanes.hpp). Two random
+// bonds with random preloads (some over half their strength, so that breaks happen in either
+// lane, at different steps, and a broken one then rides along) and random motions: every
+// state and result must be the bits of two separate bond_parallel_step calls.
+bool same_bits(const Vec3& a, const Vec3& b) { return std::memcmp(a.data(), b.data(), 3 * sizeof(double)) == 0; }
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
+bool same_bits(const BondState& a, const BondState& b) {
+  return same_bits(a.Fbn, b.Fbn) && same_bits(a.Fbs, b.Fbs) && same_bits(a.Mbn, b.Mbn) &&
+         same_bits(a.Mbs, b.Mbs) && same_bits(a.n, b.n) && a.intact == b.intact;
+}
+bool same_bits(const BondResult& a, const BondResult& b) {
+  return same_bits(a.Fi, b.Fi) && same_bits(a.Fj, b.Fj) && same_bits(a.Ti, b.Ti) &&
+         same_bits(a.Tj, b.Tj) && a.broke == b.broke && same_bits(a.released, b.released);
+}
+RC_GTEST_PROP(BondParallel, TwoLanesAreTwoSingleSteps, ()) {
+  Pair q[2] = {draw_pair(*rc::gen::arbitrary<bool>()), draw_pair(true)};
+  q[1].dt = q[0].dt;  // one time step for both, as in the engine
+  BondState lane[2], single[2];
+  PairKinematics k[2];
+  for (int a = 0; a < 2; ++a) {
+    lane[a] = bond_of(q[a]);
+    preload(lane[a]);
+    lane[a].Fbn *= draw(0.0, 0.9) * q[a].p.sigma_c * lane[a].A / 5.0;  // up to 0.9 of sigma_c
+    single[a] = lane[a];
+    k[a] = q[a].k;
+  }
+  const std::vector<Motion> h = draw_history();
+  bool broke[2] = {false, false};
+  for (std::size_t step = 0; step < h.size(); ++step) {
+    for (int a = 0; a < 2; ++a) {
+      const Motion& m = h[(step + std::size_t(a) * 7) % h.size()];  // different motions
+      k[a].vi = m.vi; k[a].vj = m.vj; k[a].wi = m.wi; k[a].wj = m.wj;
+      k[a].xi += q[a].dt * k[a].vi;
+      k[a].xj += q[a].dt * k[a].vj;
+    }
+    const BondResult2 two = bond_parallel_step2(q[0].p, lane[0], k[0], q[1].p, lane[1], k[1], q[0].dt);
+    const BondResult one0 = bond_parallel_step(q[0].p, single[0], k[0], q[0].dt);
+    const BondResult one1 = bond_parallel_step(q[1].p, single[1], k[1], q[0].dt);
+    RC_ASSERT(same_bits(two.first, one0));
+    RC_ASSERT(same_bits(two.second, one1));
+    RC_ASSERT(same_bits(lane[0], single[0]));
+    RC_ASSERT(same_bits(lane[1], single[1]));
+    broke[0] = broke[0] || two.first.broke != BreakMode::none;
+    broke[1] = broke[1] || two.second.broke != BreakMode::none;
+  }
+  RC_CLASSIFY(broke[0], "lane 0 broke");
+  RC_CLASSIFY(broke[1], "lane 1 broke");
+}
+
+// The lanes give rotate_onto_plane's bits too, including a flip beyond 120 degrees (no tilt).
+RC_GTEST_PROP(RotateOntoPlane, TwoLanesAreTwoSingleRotations, ()) {
+  Vec3 v[2], n_old[2], n_new[2];
+  double twist[2];
+  for (int a = 0; a < 2; ++a) {
+    n_old[a] = draw_unit();
+    n_new[a] = *rc::gen::arbitrary<bool>() ? draw_unit() : (n_old[a] + draw(0.0, 1.0) * draw_unit()).normalized();
+    v[a] = draw(0.0, 10.0) * draw_tangent(n_old[a]);
+    twist[a] = draw(-0.2, 0.2);
+  }
+  const V3<Lane2> r = rotate_onto_plane(lanes(v[0], v[1]), lanes(n_old[0], n_old[1]),
+                                        lanes(n_new[0], n_new[1]), Lane2::of(twist[0], twist[1]));
+  RC_ASSERT(same_bits(lane0(r), rotate_onto_plane(v[0], n_old[0], n_new[0], twist[0])));
+  RC_ASSERT(same_bits(lane1(r), rotate_onto_plane(v[1], n_old[1], n_new[1], twist[1])));
 }
 
 // rotate_onto_plane (core/contact_frame.hpp): a proper rotation taking the old plane onto the

@@ -1,0 +1,83 @@
+// Lane arithmetic: the pair kernels are written once over a lane type T and run either on one
+// pair at a time (T = double) or on two pairs at once in the two halves of an SSE2 register
+// (T = Lane2). SSE2 is the x86-64 baseline, so this needs no -march. Every Lane2 operation is
+// the IEEE operation of its scalar form applied to each half (add, sub, mul, div and sqrt are
+// correctly rounded in both, and -ffp-contract=off forbids fusing), so a kernel gives the
+// same bits on either lane type (tests/property/test_bond_parallel.cpp checks it).
+//
+// Why: the bond kernel is a chain of dependent sqrt and divisions (about 30 cycles each); a
+// scalar loop over bonds waits on that chain once per bond, two lanes wait once per two bonds.
+#pragma once
+#include <cmath>
+#include <emmintrin.h>
+#include <type_traits>
+
+#include "core/vec.hpp"
+
+namespace crumble {
+
+// Two doubles, one per pair; lane 0 is the low half.
+struct Lane2 {
+  __m128d v;
+  Lane2() = default;
+  Lane2(double a) : v(_mm_set1_pd(a)) {}  // the same value in both lanes (implicit: constants)
+  explicit Lane2(__m128d a) : v(a) {}
+  static Lane2 of(double lane0, double lane1) { return Lane2(_mm_set_pd(lane1, lane0)); }
+  double lane0() const { return _mm_cvtsd_f64(v); }
+  double lane1() const { return _mm_cvtsd_f64(_mm_unpackhi_pd(v, v)); }
+};
+
+inline Lane2 operator+(Lane2 a, Lane2 b) { return Lane2(_mm_add_pd(a.v, b.v)); }
+inline Lane2 operator-(Lane2 a, Lane2 b) { return Lane2(_mm_sub_pd(a.v, b.v)); }
+inline Lane2 operator*(Lane2 a, Lane2 b) { return Lane2(_mm_mul_pd(a.v, b.v)); }
+inline Lane2 operator/(Lane2 a, Lane2 b) { return Lane2(_mm_div_pd(a.v, b.v)); }
+inline Lane2 operator-(Lane2 a) { return Lane2(_mm_xor_pd(a.v, _mm_set1_pd(-0.0))); }  // exact
+inline Lane2 sqrt(Lane2 a) { return Lane2(_mm_sqrt_pd(a.v)); }
+inline Lane2 abs(Lane2 a) { return Lane2(_mm_andnot_pd(_mm_set1_pd(-0.0), a.v)); }  // exact
+
+// A per-lane condition: all ones where true.
+struct Mask2 {
+  __m128d m;
+};
+inline Mask2 operator>(Lane2 a, Lane2 b) { return {_mm_cmpgt_pd(a.v, b.v)}; }
+inline Lane2 select(Mask2 c, Lane2 if_true, Lane2 if_false) {
+  return Lane2(_mm_or_pd(_mm_and_pd(c.m, if_true.v), _mm_andnot_pd(c.m, if_false.v)));
+}
+
+// The scalar forms the kernels use under T = double.
+inline double select(bool c, double if_true, double if_false) { return c ? if_true : if_false; }
+
+// A 3-vector of lanes. The operations keep the evaluation order of Eigen's fixed-size Vector3d
+// (a dot product sums (x + y) + z, a cross product is y1 z2 - z1 y2 per component), so
+// V3<double> and Vec3 give the same bits and the kernels could move onto lanes unchanged.
+template <class T>
+struct V3 {
+  T x, y, z;
+  V3() = default;
+  V3(T x_, T y_, T z_) : x(x_), y(y_), z(z_) {}
+  explicit V3(const Vec3& a) requires std::is_same_v<T, double> : x(a.x()), y(a.y()), z(a.z()) {}
+  Vec3 vec() const requires std::is_same_v<T, double> { return {x, y, z}; }
+};
+
+template <class T> inline V3<T> operator+(const V3<T>& a, const V3<T>& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+template <class T> inline V3<T> operator-(const V3<T>& a, const V3<T>& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+template <class T> inline V3<T> operator-(const V3<T>& a) { return {-a.x, -a.y, -a.z}; }
+template <class T> inline V3<T> operator*(std::type_identity_t<T> s, const V3<T>& a) { return {s * a.x, s * a.y, s * a.z}; }
+template <class T> inline V3<T> operator*(const V3<T>& a, std::type_identity_t<T> s) { return {a.x * s, a.y * s, a.z * s}; }
+template <class T> inline T dot(const V3<T>& a, const V3<T>& b) { return (a.x * b.x + a.y * b.y) + a.z * b.z; }
+template <class T> inline T norm(const V3<T>& a) { using std::sqrt; return sqrt(dot(a, a)); }
+template <class T> inline V3<T> cross(const V3<T>& a, const V3<T>& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+template <class C, class T> inline V3<T> select(C c, const V3<T>& a, const V3<T>& b) {
+  return {select(c, a.x, b.x), select(c, a.y, b.y), select(c, a.z, b.z)};
+}
+
+// Packing two Eigen vectors into lanes and back.
+inline V3<Lane2> lanes(const Vec3& a, const Vec3& b) {
+  return {Lane2::of(a.x(), b.x()), Lane2::of(a.y(), b.y()), Lane2::of(a.z(), b.z())};
+}
+inline Vec3 lane0(const V3<Lane2>& a) { return {a.x.lane0(), a.y.lane0(), a.z.lane0()}; }
+inline Vec3 lane1(const V3<Lane2>& a) { return {a.x.lane1(), a.y.lane1(), a.z.lane1()}; }
+
+}  // namespace crumble
