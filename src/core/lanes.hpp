@@ -38,14 +38,23 @@ inline Lane2 abs(Lane2 a) { return Lane2(_mm_andnot_pd(_mm_set1_pd(-0.0), a.v));
 // A per-lane condition: all ones where true.
 struct Mask2 {
   __m128d m;
+  static Mask2 of(bool lane0, bool lane1) {
+    return {_mm_castsi128_pd(_mm_set_epi64x(-std::int64_t{lane1}, -std::int64_t{lane0}))};
+  }
 };
 inline Mask2 operator>(Lane2 a, Lane2 b) { return {_mm_cmpgt_pd(a.v, b.v)}; }
+inline bool any(Mask2 c) { return _mm_movemask_pd(c.m) != 0; }
 inline Lane2 select(Mask2 c, Lane2 if_true, Lane2 if_false) {
   return Lane2(_mm_or_pd(_mm_and_pd(c.m, if_true.v), _mm_andnot_pd(c.m, if_false.v)));
 }
 
 // The scalar forms the kernels use under T = double.
 inline double select(bool c, double if_true, double if_false) { return c ? if_true : if_false; }
+inline bool any(bool c) { return c; }
+
+// The condition type of a lane type: bool for double, Mask2 for Lane2.
+template <class T>
+using MaskOf = decltype(T() > T());
 
 // A 3-vector of lanes. The operations keep the evaluation order of Eigen's fixed-size Vector3d
 // (a dot product sums (x + y) + z, a cross product is y1 z2 - z1 y2 per component), so
@@ -64,6 +73,7 @@ template <class T> inline V3<T> operator-(const V3<T>& a, const V3<T>& b) { retu
 template <class T> inline V3<T> operator-(const V3<T>& a) { return {-a.x, -a.y, -a.z}; }
 template <class T> inline V3<T> operator*(std::type_identity_t<T> s, const V3<T>& a) { return {s * a.x, s * a.y, s * a.z}; }
 template <class T> inline V3<T> operator*(const V3<T>& a, std::type_identity_t<T> s) { return {a.x * s, a.y * s, a.z * s}; }
+template <class T> inline V3<T> operator/(const V3<T>& a, std::type_identity_t<T> s) { return {a.x / s, a.y / s, a.z / s}; }
 template <class T> inline T dot(const V3<T>& a, const V3<T>& b) { return (a.x * b.x + a.y * b.y) + a.z * b.z; }
 template <class T> inline T norm(const V3<T>& a) { using std::sqrt; return sqrt(dot(a, a)); }
 template <class T> inline V3<T> cross(const V3<T>& a, const V3<T>& b) {

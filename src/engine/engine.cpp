@@ -132,25 +132,45 @@ PairKinematics kinematics(const Scene& s, Index i, Index j) {
   return {s.x[i], s.x[j], s.v[i], s.v[j], s.w[i], s.w[j], s.r[i], s.r[j]};
 }
 
-// flatten (here and below): the kernels and their helpers inline into the loops; out of
-// line, g++ -O2 passes the kinematics and the results through memory at every call. Inlining
-// is value-neutral (-ffp-contract=off, SSE2): about 4% faster on the bonded peer scene
-// (validation/bench/README.md). Splitting each loop into a compute pass storing per-pair
-// forces and an in-order scatter pass measured 2-3% slower than these fused loops (the stored
-// forces add memory traffic and the scalar kernels do not vectorise).
+// flatten (on the three passes below): the kernels and their helpers inline into the loops;
+// out of line, g++ -O2 passes the kinematics and the results through memory at every call.
+// Inlining is value-neutral (-ffp-contract=off, SSE2). Splitting a loop into a compute pass
+// storing per-pair forces and an in-order scatter pass measured 2-3% slower than these fused
+// loops (validation/bench/README.md).
+inline void apply_contact(Scene& s, EnergyLedger& E, const Pair& p, const PairForces& F) {
+  s.f[p.i] += F.Fi; s.f[p.j] += F.Fj;
+  s.t[p.i] += F.Ti; s.t[p.j] += F.Tj;
+  E.friction += F.slip;
+}
+
+// Overlapping pairs are stepped two at a time (contact_linear_step2, two lanes) and applied in
+// pair order, so every sum is that of a one-at-a-time loop, bit for bit. A pair that stopped
+// overlapping releases its shear spring at once; that touches only its own state and the
+// released-energy sum, which keeps its pair order too.
 [[gnu::flatten]] void contact_pass(Scene& s, EnergyLedger& E) {
+  Pair* waiting = nullptr;  // an overlapping pair not yet stepped, for the next one's lane
   for (Pair& p : s.pairs) {
     const double R = s.r[p.i] + s.r[p.j];
     if ((s.x[p.j] - s.x[p.i]).squaredNorm() < R * R) {
-      const LinearContactParams c{p.Kn, p.Ks, p.mu};
-      const PairForces F = contact_linear_step(c, p.state, kinematics(s, p.i, p.j), s.dt);
-      s.f[p.i] += F.Fi; s.f[p.j] += F.Fj;
-      s.t[p.i] += F.Ti; s.t[p.j] += F.Tj;
-      E.friction += F.slip;
+      if (!waiting) {
+        waiting = &p;
+        continue;
+      }
+      const Pair& q = *waiting;
+      const PairForces2 F = contact_linear_step2(
+          {q.Kn, q.Ks, q.mu}, waiting->state, kinematics(s, q.i, q.j), {p.Kn, p.Ks, p.mu},
+          p.state, kinematics(s, p.i, p.j), s.dt);
+      apply_contact(s, E, q, F.first);
+      apply_contact(s, E, p, F.second);
+      waiting = nullptr;
     } else if (p.state.active) {
       E.contact_released += 0.5 * p.state.Fs.squaredNorm() / p.Ks;
       p.state = ContactState{};
     }
+  }
+  if (waiting) {
+    Pair& q = *waiting;
+    apply_contact(s, E, q, contact_linear_step({q.Kn, q.Ks, q.mu}, q.state, kinematics(s, q.i, q.j), s.dt));
   }
 }
 
@@ -359,9 +379,12 @@ void advance(Simulation& sim) {
     sim.overlap_limit = overlap_limit(deepest_overlap(s));
   }
   check_contacts(s, sim.overlap_limit, s.step % kOverlapStride == 0);
+  // Without gravity the weight is exactly +0 (0 / m): the six divisions per ball are skipped.
+  const bool weightless = std::memcmp(s.gravity.data(), Vec3::Zero().eval().data(), sizeof(Vec3)) == 0;
   double kinetic = 0.0;
   for (std::size_t a = 0; a < N; ++a) {
-    const Vec3 F_body = s.f_applied[a] + s.gravity / s.inv_m[a] / s.density_scaling;
+    const Vec3 weight = weightless ? Vec3::Zero() : Vec3(s.gravity / s.inv_m[a] / s.density_scaling);
+    const Vec3 F_body = s.f_applied[a] + weight;
     const Vec3 dx = dt * s.v[a];  // displacement over [n-1, n]
     if (s.fixed[a] & kFixTranslation) {
       // The agent holding the ball does the work the pair forces do not get back (SPEC 7).

@@ -112,12 +112,6 @@ struct BondLanes {
 };
 
 template <class T>
-struct PairLanes {
-  V3<T> xi, xj, vi, vj, wi, wj;
-  T Ri, Rj;
-};
-
-template <class T>
 struct BondLanesStep {
   V3<T> Fj;              // N, force on j (i gets -Fj)
   V3<T> Ti, Tj;          // N m, moments on i and j about their own centres
@@ -193,14 +187,10 @@ inline BondLanesStep<T> bond_lanes_step(BondLanes<T>& s, const PairLanes<T>& k, 
   return out;
 }
 
-// The lanes of one bond and its balls.
+// The lanes of one bond.
 inline BondLanes<double> bond_lanes(const BondParams& p, const BondState& s) {
   return {p.kn_bar * s.A, p.ks_bar * s.A, p.ks_bar * s.J, p.kn_bar * s.I, s.inv_A,
           s.Rb_by_I, s.Rb_by_J, s.Fbn, s.Mbn, V3<double>(s.Fbs), V3<double>(s.Mbs), V3<double>(s.n)};
-}
-inline PairLanes<double> pair_lanes(const PairKinematics& k) {
-  return {V3<double>(k.xi), V3<double>(k.xj), V3<double>(k.vi), V3<double>(k.vj),
-          V3<double>(k.wi), V3<double>(k.wj), k.Ri, k.Rj};
 }
 inline void store(const BondLanes<double>& b, BondState& s) {
   s.Fbn = b.Fbn; s.Mbn = b.Mbn; s.Fbs = b.Fbs.vec(); s.Mbs = b.Mbs.vec(); s.n = b.n.vec();
@@ -215,10 +205,6 @@ inline BondLanes<Lane2> bond_lanes(const BondParams& p0, const BondState& s0,
           Lane2::of(s0.Rb_by_I, s1.Rb_by_I), Lane2::of(s0.Rb_by_J, s1.Rb_by_J),
           Lane2::of(s0.Fbn, s1.Fbn), Lane2::of(s0.Mbn, s1.Mbn), lanes(s0.Fbs, s1.Fbs),
           lanes(s0.Mbs, s1.Mbs), lanes(s0.n, s1.n)};
-}
-inline PairLanes<Lane2> pair_lanes(const PairKinematics& a, const PairKinematics& b) {
-  return {lanes(a.xi, b.xi), lanes(a.xj, b.xj), lanes(a.vi, b.vi), lanes(a.vj, b.vj),
-          lanes(a.wi, b.wi), lanes(a.wj, b.wj), Lane2::of(a.Ri, b.Ri), Lane2::of(a.Rj, b.Rj)};
 }
 inline void store(const BondLanes<Lane2>& b, BondState& s0, BondState& s1) {
   s0.Fbn = b.Fbn.lane0(); s0.Mbn = b.Mbn.lane0();

@@ -28,33 +28,59 @@ struct ContactState {
   bool active = false;     // overlapping at the last update
 };
 
-struct LinearLawResult {
-  double Fn;    // N, >= 0
-  Vec3 Fs;      // N, new shear force on j
-  double slip;  // J, friction dissipation of this step (>= 0)
-};
-
-// The force law alone. Un: overlap (> 0); dUs: shear displacement increment of j relative to i
-// in the new plane (m); Fs_rot: the stored shear force already carried onto the new plane.
+// The force law alone, over lanes (core/lanes.hpp: T = double for one contact, Lane2 for two).
+// Un: overlap (> 0); dUs: shear displacement increment of j relative to i in the new plane (m);
+// Fs_rot: the stored shear force already carried onto the new plane.
 // Friction dissipation (SPEC 7): with the slip part dUs_slip = dUs - dUs_elastic and
 // dUs_elastic = -(Fs_new - Fs_rot)/Ks, E_f = -1/2 (Fs_rot + Fs_new) . dUs_slip, which closes
 // the energy balance exactly for the trapezoidal work of the shear force. It can come out
 // negative only in a step whose shear increment exceeds both the old and the new sliding
 // limit (a contact a step old reversing); such a step books 0 and its O(dt^2) mismatch stays
 // in the energy residual, so friction never adds energy.
-inline LinearLawResult linear_contact_law(const LinearContactParams& p, double Un,
-                                          const Vec3& dUs, const Vec3& Fs_rot) {
-  LinearLawResult out{p.Kn * Un, Fs_rot - p.Ks * dUs, 0.0};
-  const double limit = p.mu * out.Fn;
-  const double F2 = out.Fs.squaredNorm();
-  if (F2 > limit * limit) {
-    const Vec3 Fs_new = out.Fs * (limit / std::sqrt(F2));
-    const Vec3 dUs_slip = dUs + (Fs_new - Fs_rot) / p.Ks;
-    out.slip = std::max(0.0, -0.5 * (Fs_rot + Fs_new).dot(dUs_slip));
-    out.Fs = Fs_new;
+template <class T>
+struct LinearLaw {
+  T Fn;      // N, >= 0
+  V3<T> Fs;  // N, new shear force on j
+  T slip;    // J, friction dissipation of this step (>= 0)
+};
+template <class T>
+inline LinearLaw<T> linear_contact_law(T Kn, T Ks, T mu, T Un, const V3<T>& dUs,
+                                       const V3<T>& Fs_rot) {
+  using std::sqrt;
+  LinearLaw<T> out{Kn * Un, Fs_rot - Ks * dUs, T(0.0)};
+  const T limit = mu * out.Fn;
+  const T F2 = dot(out.Fs, out.Fs);
+  const auto slips = F2 > limit * limit;
+  if (any(slips)) {  // a lane that does not slip keeps its values (select)
+    const V3<T> Fs_new = out.Fs * (limit / sqrt(F2));
+    const V3<T> dUs_slip = dUs + (Fs_new - Fs_rot) / Ks;
+    const T E_f = T(-0.5) * dot(Fs_rot + Fs_new, dUs_slip);
+    out.slip = select(slips, select(E_f > T(0.0), E_f, T(0.0)), out.slip);
+    out.Fs = select(slips, Fs_new, out.Fs);
   }
   return out;
 }
+
+struct LinearLawResult {
+  double Fn;    // N, >= 0
+  Vec3 Fs;      // N, new shear force on j
+  double slip;  // J, friction dissipation of this step (>= 0)
+};
+inline LinearLawResult linear_contact_law(const LinearContactParams& p, double Un,
+                                          const Vec3& dUs, const Vec3& Fs_rot) {
+  const LinearLaw<double> r =
+      linear_contact_law(p.Kn, p.Ks, p.mu, Un, V3<double>(dUs), V3<double>(Fs_rot));
+  return {r.Fn, r.Fs.vec(), r.slip};
+}
+
+// The stored state of a contact on lanes.
+template <class T>
+struct ContactLanes {
+  T Kn, Ks, mu;  // the pair's law
+  V3<T> Fs, n;   // ContactState
+  T Fn;
+  MaskOf<T> active;
+};
 
 // The stored state's update shared by ball-ball and ball-wall contacts: carry Fs onto the new
 // plane (tilt, then the mean spin `twist` about n), apply the law to the sliding part of the
@@ -64,20 +90,48 @@ inline LinearLawResult linear_contact_law(const LinearContactParams& p, double U
 // tilt by projection (exact to first order in the turn). Resolved on the end plane, the
 // increment misses half the twist and the ledger's trapezoidal work and the stored energy
 // part at first order in dt (measured, tests/property/test_ledger_order.cpp).
-inline Vec3 update_contact(const LinearContactParams& p, ContactState& s, const Vec3& n,
-                           const Vec3& n_mid, double Un, const Vec3& V, double twist, double dt,
-                           double& slip) {
-  const Vec3 dUs_mid = (V - V.dot(n_mid) * n_mid) * dt;      // m, in the mid-step plane
-  const Vec3 dUs_twisted = dUs_mid + (0.5 * twist) * n.cross(dUs_mid);
-  const Vec3 dUs = dUs_twisted - n * n.dot(dUs_twisted);     // m, in the end plane
-  const Vec3 Fs_rot = s.active ? rotate_onto_plane(s.Fs, s.n, n, twist) : Vec3::Zero();
-  const LinearLawResult law = linear_contact_law(p, Un, dUs, Fs_rot);
+template <class T>
+inline V3<T> update_contact(ContactLanes<T>& s, const V3<T>& n, const V3<T>& n_mid, T Un,
+                            const V3<T>& V, T twist, double dt, T& slip) {
+  const V3<T> dUs_mid = (V - dot(V, n_mid) * n_mid) * T(dt);  // m, in the mid-step plane
+  const V3<T> dUs_twisted = dUs_mid + (T(0.5) * twist) * cross(n, dUs_mid);
+  const V3<T> dUs = dUs_twisted - n * dot(n, dUs_twisted);    // m, in the end plane
+  const V3<T> zero(T(0.0), T(0.0), T(0.0));
+  const V3<T> Fs_rot =
+      any(s.active) ? select(s.active, rotate_onto_plane(s.Fs, s.n, n, twist), zero) : zero;
+  const LinearLaw<T> law = linear_contact_law(s.Kn, s.Ks, s.mu, Un, dUs, Fs_rot);
   s.Fs = law.Fs;
   s.n = n;
   s.Fn = law.Fn;
-  s.active = true;
   slip = law.slip;
   return law.Fn * n + law.Fs;
+}
+
+inline ContactLanes<double> contact_lanes(const LinearContactParams& p, const ContactState& s) {
+  return {p.Kn, p.Ks, p.mu, V3<double>(s.Fs), V3<double>(s.n), s.Fn, s.active};
+}
+inline void store(const ContactLanes<double>& c, ContactState& s) {
+  s.Fs = c.Fs.vec(); s.n = c.n.vec(); s.Fn = c.Fn; s.active = true;
+}
+inline ContactLanes<Lane2> contact_lanes(const LinearContactParams& p0, const ContactState& s0,
+                                         const LinearContactParams& p1, const ContactState& s1) {
+  return {Lane2::of(p0.Kn, p1.Kn), Lane2::of(p0.Ks, p1.Ks), Lane2::of(p0.mu, p1.mu),
+          lanes(s0.Fs, s1.Fs), lanes(s0.n, s1.n), Lane2::of(s0.Fn, s1.Fn),
+          Mask2::of(s0.active, s1.active)};
+}
+inline void store(const ContactLanes<Lane2>& c, ContactState& s0, ContactState& s1) {
+  s0.Fs = lane0(c.Fs); s0.n = lane0(c.n); s0.Fn = c.Fn.lane0(); s0.active = true;
+  s1.Fs = lane1(c.Fs); s1.n = lane1(c.n); s1.Fn = c.Fn.lane1(); s1.active = true;
+}
+
+inline Vec3 update_contact(const LinearContactParams& p, ContactState& s, const Vec3& n,
+                           const Vec3& n_mid, double Un, const Vec3& V, double twist, double dt,
+                           double& slip) {
+  ContactLanes<double> c = contact_lanes(p, s);
+  const Vec3 F = update_contact(c, V3<double>(n), V3<double>(n_mid), Un, V3<double>(V), twist,
+                                dt, slip).vec();
+  store(c, s);
+  return F;
 }
 
 struct PairForces {
@@ -86,24 +140,61 @@ struct PairForces {
   double slip;  // J, friction dissipation of this step
 };
 
+template <class T>
+struct ContactLanesStep {
+  V3<T> Fj;      // N, force on j (i gets -Fj)
+  V3<T> Ti, Tj;  // N m, about each ball's own centre
+  T slip;        // J
+};
+
 // Ball-ball contact for one step, called only while the balls overlap (Un > 0).
 // n = (xj - xi)/|xj - xi|, xc = xi + (Ri - Un/2) n, V = velocity of j's contact point relative
 // to i's; the stored shear force is rotated onto the new plane before the increment.
+template <class T>
+inline ContactLanesStep<T> contact_lanes_step(ContactLanes<T>& s, const PairLanes<T>& k,
+                                              double dt) {
+  const V3<T> d = k.xj - k.xi;
+  const T dist = norm(d);
+  const V3<T> n = d / dist;
+  const T Un = k.Ri + k.Rj - dist;
+  const V3<T> xc = k.xi + (k.Ri - T(0.5) * Un) * n;
+  // Mid-step geometry (leapfrog: d(n-1) = d - dt (vj - vi) exactly); xc - xi = ((Ri - Rj) n + d)/2.
+  const V3<T> d_mid = d - T(0.5 * dt) * (k.vj - k.vi);         // m
+  const V3<T> n_mid = d_mid * (T(1.0) / norm(d_mid));           // the projection normal
+  const V3<T> ri_mid = T(0.5) * ((k.Ri - k.Rj) * n_mid + d_mid);  // m, arm of i at mid-step
+  const V3<T> V = (k.vj + cross(k.wj, ri_mid - d_mid)) - (k.vi + cross(k.wi, ri_mid));
+  ContactLanesStep<T> out;
+  out.Fj = update_contact(s, n, n_mid, Un, V, T(0.5) * dot(k.wi + k.wj, n) * T(dt), dt, out.slip);
+  out.Ti = cross(xc - k.xi, -out.Fj);
+  out.Tj = cross(xc - k.xj, out.Fj);
+  return out;
+}
+
+inline PairForces pair_forces(const ContactLanesStep<double>& r) {
+  return {-r.Fj.vec(), r.Fj.vec(), r.Ti.vec(), r.Tj.vec(), r.slip};
+}
+
 inline PairForces contact_linear_step(const LinearContactParams& p, ContactState& s,
                                       const PairKinematics& k, double dt) {
-  const Vec3 d = k.xj - k.xi;
-  const double dist = d.norm();
-  const Vec3 n = d / dist;
-  const double Un = k.Ri + k.Rj - dist;
-  const Vec3 xc = k.xi + (k.Ri - 0.5 * Un) * n;
-  // Mid-step geometry (leapfrog: d(n-1) = d - dt (vj - vi) exactly); xc - xi = ((Ri - Rj) n + d)/2.
-  const Vec3 d_mid = d - (0.5 * dt) * (k.vj - k.vi);        // m
-  const Vec3 n_mid = d_mid * (1.0 / d_mid.norm());           // the projection normal
-  const Vec3 ri_mid = 0.5 * ((k.Ri - k.Rj) * n_mid + d_mid);  // m, arm of i at mid-step
-  const Vec3 V = (k.vj + k.wj.cross(ri_mid - d_mid)) - (k.vi + k.wi.cross(ri_mid));
-  double slip;
-  const Vec3 F = update_contact(p, s, n, n_mid, Un, V, 0.5 * (k.wi + k.wj).dot(n) * dt, dt, slip);
-  return {-F, F, (xc - k.xi).cross(-F), (xc - k.xj).cross(F), slip};
+  ContactLanes<double> c = contact_lanes(p, s);
+  const ContactLanesStep<double> r = contact_lanes_step(c, pair_lanes(k), dt);
+  store(c, s);
+  return pair_forces(r);
+}
+
+// Two overlapping pairs at once on the two lanes: bit for bit two contact_linear_step calls
+// (tests/property/test_contact_linear.cpp, TwoLanesAreTwoSingleSteps).
+struct PairForces2 {
+  PairForces first, second;
+};
+inline PairForces2 contact_linear_step2(const LinearContactParams& p0, ContactState& s0,
+                                        const PairKinematics& k0, const LinearContactParams& p1,
+                                        ContactState& s1, const PairKinematics& k1, double dt) {
+  ContactLanes<Lane2> c = contact_lanes(p0, s0, p1, s1);
+  const ContactLanesStep<Lane2> r = contact_lanes_step(c, pair_lanes(k0, k1), dt);
+  store(c, s0, s1);
+  return {{-lane0(r.Fj), lane0(r.Fj), lane0(r.Ti), lane0(r.Tj), r.slip.lane0()},
+          {-lane1(r.Fj), lane1(r.Fj), lane1(r.Ti), lane1(r.Tj), r.slip.lane1()}};
 }
 
 struct WallForce {

@@ -4,6 +4,7 @@
 #include <rapidcheck/gtest.h>
 
 #include <Eigen/Geometry>
+#include <cstring>
 
 #include "physics/contact_linear.hpp"
 #include "physics/damping_local.hpp"
@@ -167,6 +168,58 @@ RC_GTEST_PROP(DampingLocal, NeverAddsEnergy, ()) {
   const Vec3 d = local_damping(alpha, F, v);
   RC_ASSERT(d.dot(v) <= 0.0);
   for (int k = 0; k < 3; ++k) RC_ASSERT(std::abs(d[k]) == alpha * std::abs(F[k]) || v[k] == 0.0);
+}
+
+// The branch-free form is the SPEC 1 formula, -alpha |F_k| sign(v_k), bit for bit, zeros of v
+// (either sign) included.
+RC_GTEST_PROP(DampingLocal, IsMinusAlphaAbsFTimesTheSignOfV, ()) {
+  const double alpha = *in_range(0.0, 0.99);
+  const Vec3 F = *vec_in(10.0);
+  Vec3 v = *vec_in(1.0);
+  for (int k = 0; k < 3; ++k) {
+    const int kind = *rc::gen::inRange(0, 4);  // some components exactly +0 or -0
+    if (kind == 0) v[k] = 0.0;
+    if (kind == 1) v[k] = -0.0;
+  }
+  const Vec3 d = local_damping(alpha, F, v);
+  for (int k = 0; k < 3; ++k) {
+    const double spec = v[k] > 0.0 ? -alpha * std::abs(F[k]) : v[k] < 0.0 ? alpha * std::abs(F[k]) : 0.0;
+    RC_ASSERT(std::memcmp(&d[k], &spec, sizeof(double)) == 0);
+  }
+}
+
+// The engine steps overlapping pairs two at a time (contact_linear_step2, core/lanes.hpp):
+// every state and result must be the bits of two separate contact_linear_step calls, over
+// steps in which either pair may be fresh or stored, stick or slip.
+bool same_bits(const Vec3& a, const Vec3& b) { return std::memcmp(a.data(), b.data(), 3 * sizeof(double)) == 0; }
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
+bool same_bits(const ContactState& a, const ContactState& b) {
+  return same_bits(a.Fs, b.Fs) && same_bits(a.n, b.n) && same_bits(a.Fn, b.Fn) && a.active == b.active;
+}
+bool same_bits(const PairForces& a, const PairForces& b) {
+  return same_bits(a.Fi, b.Fi) && same_bits(a.Fj, b.Fj) && same_bits(a.Ti, b.Ti) &&
+         same_bits(a.Tj, b.Tj) && same_bits(a.slip, b.slip);
+}
+RC_GTEST_PROP(ContactLinear, TwoLanesAreTwoSingleSteps, ()) {
+  PairCase c[2] = {*pair_case(), *pair_case()};
+  ContactState single[2] = {c[0].s, c[1].s};
+  const int steps = *rc::gen::inRange(1, 50);
+  bool slipped = false;
+  for (int n = 0; n < steps; ++n) {
+    const PairForces2 two = contact_linear_step2(c[0].p, c[0].s, c[0].k, c[1].p, c[1].s, c[1].k, kDt);
+    const PairForces one0 = contact_linear_step(c[0].p, single[0], c[0].k, kDt);
+    const PairForces one1 = contact_linear_step(c[1].p, single[1], c[1].k, kDt);
+    RC_ASSERT(same_bits(two.first, one0));
+    RC_ASSERT(same_bits(two.second, one1));
+    RC_ASSERT(same_bits(c[0].s, single[0]));
+    RC_ASSERT(same_bits(c[1].s, single[1]));
+    slipped = slipped || one0.slip > 0.0 || one1.slip > 0.0;
+    for (PairCase& q : c) {
+      q.k.xj += kDt * q.k.vj;
+      q.k.xi += kDt * q.k.vi;
+    }
+  }
+  RC_CLASSIFY(slipped, "a lane slipped");
 }
 
 TEST(ContactLinear, SeriesStiffness) {
