@@ -203,9 +203,8 @@ BondParams bond_params_now(const Scene& s, const Bond& B) {
 
 // The intact bonds two at a time through the two-lane kernel (core/lanes.hpp), the last odd
 // one alone; the outcomes are applied in bond order, so the sums onto each ball are those of
-// a one-at-a-time loop, bit for bit (bond_parallel_step2). Two lanes halve the
-// waits on the kernel's sqrt/division chain: 0.6x the time of the one-bond loop
-// (validation/bench/README.md).
+// a one-at-a-time loop, bit for bit (bond_parallel_step2). Two lanes take 0.66x the time of
+// the one-bond loop (physics/bond_parallel.hpp; validation/bench/README.md).
 [[gnu::flatten]] void bond_pass(Simulation& sim) {
   Scene& s = sim.scene;
   const std::size_t nb = s.bonds.size();

@@ -9,11 +9,13 @@
 // the opposite force and moment, so Newton's third law holds by construction. The kernel is
 // header-inline and allocation-free: the engine calls it for every bond at every step.
 //
-// Cost of bond_parallel_step (g++ 12 -O2, counted in the generated code): about 330
-// floating-point operations (172 scalar and 79 two-wide SSE2 add/sub/mul, the rare break
-// branch included), 3 sqrt and 8 divisions on the path without a break; by hand: frame 30,
-// two rotate_onto_plane 2 x 75, relative motion 60, increments 20, failure check 20, forces
-// and moments 40. Measured: about 55 ns of CPU per call in a loop over 1e5 bonds.
+// Cost (g++ 12 -O2, SSE2): about 330 floating-point operations per bond, 4 sqrt and 5
+// divisions on the path without a break. The kernel is written once over lanes
+// (core/lanes.hpp): bond_parallel_step runs it on one bond, bond_parallel_step2 on two at once
+// with the same bits. In a hot loop over 2,000 bonds: 82 ns per bond one at a time, 54 ns two
+// at a time; of the 54, carrying Fbs and Mbs onto the new plane takes 13 and the mid-step
+// normal 6 (measured by leaving each out). Four lanes (two SSE2 registers per value) took 70:
+// the kernel is bound by instruction throughput and register spills, not by latency.
 #pragma once
 #include <cstdint>
 
