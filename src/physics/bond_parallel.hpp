@@ -268,7 +268,7 @@ inline BondResult bond_parallel_step(const BondParams& p, BondState& s, const Pa
 
 // Two bonds at once on the two lanes of the same kernel: bit for bit the results of two calls
 // of bond_parallel_step (tests/property/test_bond_parallel.cpp, TwoLanesAreTwoSingleSteps).
-// Faster because the chain of sqrt and divisions is waited on once per two bonds.
+// Faster: each instruction does the work of two bonds (54 against 82 ns per bond, above).
 struct BondResult2 {
   BondResult first, second;
 };
