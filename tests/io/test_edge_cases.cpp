@@ -332,28 +332,19 @@ TEST(EdgeCases, MemoryEstimateBoundsWhatARunAllocates) {
     std::uint64_t balls, bonds;
   };
   std::vector<Case> cases;
-  {
+  // The heap a scene holds after building it and stepping it 20 times.
+  auto measure = [&](const char* name, const SceneSpec& spec) {
     const std::int64_t before = heap_in_use();
-    const SceneSpec spec = test::gas_in_box(12, 1.0e-3, 0.5, 0.3, 0.0, 1.0e-6, 20);
     Simulation sim = build_simulation(spec);
     for (int k = 0; k < 20; ++k) {
       update_neighbors(sim);
       compute_forces(sim);
       advance(sim);
     }
-    cases.push_back({"gas", heap_in_use() - before, sim.scene.size(), sim.scene.bonds.size()});
-  }
-  {
-    const std::int64_t before = heap_in_use();
-    const SceneSpec spec = test::small_specimen_spec(20, 0.03 * std::cbrt(20.0 / 562.0), true);
-    Simulation sim = build_simulation(spec);
-    for (int k = 0; k < 20; ++k) {
-      update_neighbors(sim);
-      compute_forces(sim);
-      advance(sim);
-    }
-    cases.push_back({"specimen", heap_in_use() - before, sim.scene.size(), sim.scene.bonds.size()});
-  }
+    cases.push_back({name, heap_in_use() - before, sim.scene.size(), sim.scene.bonds.size()});
+  };
+  measure("gas", test::gas_in_box(12, 1.0e-3, 0.5, 0.3, 0.0, 1.0e-6, 20));
+  measure("specimen", test::small_specimen_spec(20, 0.03 * std::cbrt(20.0 / 562.0), true));
   for (const Case& c : cases) {
     const double estimate = double(run_memory_bytes(c.balls, c.bonds));
     EXPECT_GE(estimate, double(c.used)) << c.name << ": " << c.balls << " balls, " << c.bonds << " bonds";

@@ -167,6 +167,14 @@ double peak_flops_per_ns() {
 
 int arg_int(int argc, char** argv, int k, int def) { return argc > k ? std::atoi(argv[k]) : def; }
 
+// Describes the scene, times it and prints the medians.
+void time_and_report(Simulation& sim, int steps, int repeats, int frames_every, const char* label) {
+  describe(sim);
+  const Timing t = time_steps(sim, steps, repeats, frames_every, label);
+  std::printf("median %.1f ns per ball-step wall, %.1f cpu (%d repeats of %d steps, frames every %d)\n",
+              t.wall_ns, t.cpu_ns, repeats, steps, frames_every);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -176,20 +184,14 @@ int main(int argc, char** argv) {
     const int frames_every = arg_int(argc, argv, 5, 0);
     Simulation sim = build_simulation(read_scene(argv[2]));
     for (int s = 0; s < 10; ++s) step(sim);
-    describe(sim);
-    const Timing t = time_steps(sim, steps, repeats, frames_every, "scene");
-    std::printf("median %.1f ns per ball-step wall, %.1f cpu (%d repeats of %d steps, frames every %d)\n",
-                t.wall_ns, t.cpu_ns, repeats, steps, frames_every);
+    time_and_report(sim, steps, repeats, frames_every, "scene");
   } else if (mode == "pack") {
     const int n = arg_int(argc, argv, 2, 31), steps = arg_int(argc, argv, 3, 300);
     const int repeats = arg_int(argc, argv, 4, 3);
     const double press = argc > 5 ? std::atof(argv[5]) : 0.003;
     const int frames_every = arg_int(argc, argv, 6, 0);
     Simulation sim = dense_pack(n, press);
-    describe(sim);
-    const Timing t = time_steps(sim, steps, repeats, frames_every, "pack");
-    std::printf("median %.1f ns per ball-step wall, %.1f cpu (%d repeats of %d steps, frames every %d)\n",
-                t.wall_ns, t.cpu_ns, repeats, steps, frames_every);
+    time_and_report(sim, steps, repeats, frames_every, "pack");
   } else if (mode == "scaling") {
     const int steps = arg_int(argc, argv, 2, 200), repeats = arg_int(argc, argv, 3, 3);
     std::vector<std::pair<std::size_t, Timing>> rows;

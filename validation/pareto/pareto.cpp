@@ -72,6 +72,13 @@ std::vector<Variant> all_variants() {
     x->dt_safety = d;
     x->axial_strain = strain;
   };
+  // A Verlet skin, to the short strain, at the default's time step.
+  auto skin = [&](double k) {
+    Variant* x = add("skin" + tag(k), "neighbor_skin", k);
+    x->skin = k;
+    x->default_dt = true;
+    x->axial_strain = kShort;
+  };
   add("ref", "reference", 0.2)->dt_safety = 0.2;
   add("dt0.8", "dt_safety", 0.8);  // the scene's defaults
   add("floor", "perturbation", 1e-9)->perturb = 1e-9;
@@ -79,12 +86,7 @@ std::vector<Variant> all_variants() {
   for (double s : {10.0, 100.0, 1000.0}) add("ds" + tag(s), "density_scaling", s)->density_scaling = s;
   for (double u : {0.025, 0.1, 0.2, 0.5}) add("v" + tag(u), "platen_velocity", u)->platen_velocity = u;
   dt(0.4, 0.05);
-  for (double k : {1.0, 0.05}) {
-    Variant* x = add("skin" + tag(k), "neighbor_skin", k);
-    x->skin = k;
-    x->default_dt = true;
-    x->axial_strain = kShort;
-  }
+  for (double k : {1.0, 0.05}) skin(k);
   for (std::int64_t h : {100, 5000}) {
     Variant* x = add("hist" + tag(double(h)), "history_every", double(h));
     x->history_every = h;
@@ -92,12 +94,7 @@ std::vector<Variant> all_variants() {
   }
   dt(0.1, kShort);
   dt(0.6, 0.05);
-  for (double k : {0.4, 0.1}) {
-    Variant* x = add("skin" + tag(k), "neighbor_skin", k);
-    x->skin = k;
-    x->default_dt = true;
-    x->axial_strain = kShort;
-  }
+  for (double k : {0.4, 0.1}) skin(k);
   return v;
 }
 
