@@ -1,16 +1,19 @@
 // Lane arithmetic: the pair kernels are written once over a lane type T and run either on one
-// pair at a time (T = double) or on two pairs at once in the two halves of an SSE2 register
-// (T = Lane2). SSE2 is the x86-64 baseline, so this needs no -march. Every Lane2 operation is
-// the IEEE operation of its scalar form applied to each half (add, sub, mul, div and sqrt are
-// correctly rounded in both, and -ffp-contract=off forbids fusing), so a kernel gives the
-// same bits on either lane type (tests/property/test_bond_parallel.cpp checks it).
+// pair at a time (T = double), on two pairs at once in the two halves of an SSE2 register
+// (T = Lane2), or on four in an AVX register (T = Lane4, core/lanes_avx.hpp, used only when
+// the CPU has AVX). Every lane operation is the IEEE operation of its scalar form applied to
+// each lane (add, sub, mul, div and sqrt are correctly rounded in all, and -ffp-contract=off
+// forbids fusing), so a kernel gives the same bits on every lane type
+// (tests/property/test_bond_parallel.cpp and test_contact_linear.cpp check it).
 //
-// Why: each instruction then does the work of two pairs. The bond kernel takes 82 ns per bond
-// one at a time and 54 ns two at a time (physics/bond_parallel.hpp); contacts gain alike.
+// Why: each instruction then does the work of two (four) pairs. The bond kernel takes 82 ns
+// per bond one at a time and 54 ns two at a time (physics/bond_parallel.hpp).
 #pragma once
 #include <cmath>
+#include <cstddef>
 #include <emmintrin.h>
 #include <type_traits>
+#include <utility>
 
 #include "core/vec.hpp"
 
@@ -18,6 +21,7 @@ namespace crumble {
 
 // Two doubles, one per pair; lane 0 is the low half.
 struct Lane2 {
+  static constexpr int width = 2;
   __m128d v;
   Lane2() = default;
   Lane2(double a) : v(_mm_set1_pd(a)) {}  // the same value in both lanes (implicit: constants)
@@ -25,6 +29,7 @@ struct Lane2 {
   static Lane2 of(double lane0, double lane1) { return Lane2(_mm_set_pd(lane1, lane0)); }
   double lane0() const { return _mm_cvtsd_f64(v); }
   double lane1() const { return _mm_cvtsd_f64(_mm_unpackhi_pd(v, v)); }
+  void store(double* to) const { _mm_storeu_pd(to, v); }  // lane k to to[k]
 };
 
 inline Lane2 operator+(Lane2 a, Lane2 b) { return Lane2(_mm_add_pd(a.v, b.v)); }
@@ -38,7 +43,7 @@ inline Lane2 abs(Lane2 a) { return Lane2(_mm_andnot_pd(_mm_set1_pd(-0.0), a.v));
 // A per-lane condition: all ones where true.
 struct Mask2 {
   __m128d m;
-  static Mask2 of(bool lane0, bool lane1) {
+  static Mask2 of(bool lane0, bool lane1) {  // lane k true where its argument is
     return {_mm_castsi128_pd(_mm_set_epi64x(-std::int64_t{lane1}, -std::int64_t{lane0}))};
   }
 };
@@ -89,5 +94,36 @@ inline V3<Lane2> lanes(const Vec3& a, const Vec3& b) {
 }
 inline Vec3 lane0(const V3<Lane2>& a) { return {a.x.lane0(), a.y.lane0(), a.z.lane0()}; }
 inline Vec3 lane1(const V3<Lane2>& a) { return {a.x.lane1(), a.y.lane1(), a.z.lane1()}; }
+
+// Any width: lane k of gather<L>(f) is f(k), with L::of (one insert per lane, no store-to-load
+// round trip); Spill<L> takes a lane value apart (one store, then plain loads).
+template <class L, class F>
+inline L gather(F&& f) {
+  return [&]<std::size_t... k>(std::index_sequence<k...>) {
+    return L::of(f(int(k))...);
+  }(std::make_index_sequence<std::size_t(L::width)>{});
+}
+template <class L, class F>
+inline V3<L> gather3(F&& f) {  // f(k): the Vec3 of lane k
+  return {gather<L>([&](int k) { return f(k).x(); }), gather<L>([&](int k) { return f(k).y(); }),
+          gather<L>([&](int k) { return f(k).z(); })};
+}
+template <class L, class F>
+inline auto gather_mask(F&& f) {
+  return [&]<std::size_t... k>(std::index_sequence<k...>) {
+    return decltype(L() > L())::of(f(int(k))...);
+  }(std::make_index_sequence<std::size_t(L::width)>{});
+}
+template <class L>
+struct Spill {
+  alignas(32) double lane[L::width];
+  explicit Spill(L a) { a.store(lane); }
+};
+template <class L>
+struct Spill3 {
+  Spill<L> x, y, z;
+  explicit Spill3(const V3<L>& a) : x(a.x), y(a.y), z(a.z) {}
+  Vec3 operator[](int k) const { return {x.lane[k], y.lane[k], z.lane[k]}; }
+};
 
 }  // namespace crumble

@@ -12,7 +12,7 @@ struct PairKinematics {
   double Ri, Rj;  // m
 };
 
-// The same for one pair (T = double) or two pairs at once (T = Lane2, core/lanes.hpp).
+// The same for one pair (T = double) or several at once (T = Lane2 or Lane4, core/lanes.hpp).
 template <class T>
 struct PairLanes {
   V3<T> xi, xj, vi, vj, wi, wj;
@@ -22,9 +22,28 @@ inline PairLanes<double> pair_lanes(const PairKinematics& k) {
   return {V3<double>(k.xi), V3<double>(k.xj), V3<double>(k.vi), V3<double>(k.vj),
           V3<double>(k.wi), V3<double>(k.wj), k.Ri, k.Rj};
 }
-inline PairLanes<Lane2> pair_lanes(const PairKinematics& a, const PairKinematics& b) {
-  return {lanes(a.xi, b.xi), lanes(a.xj, b.xj), lanes(a.vi, b.vi), lanes(a.vj, b.vj),
-          lanes(a.wi, b.wi), lanes(a.wj, b.wj), Lane2::of(a.Ri, b.Ri), Lane2::of(a.Rj, b.Rj)};
+// W pairs, one per lane (any lane type L, W = L::width): lane a from f(a), a reference to a
+// PairKinematics.
+template <class L, class F>
+inline PairLanes<L> pair_lanes(F&& f) {
+  return {gather3<L>([&](int a) -> const Vec3& { return f(a).xi; }),
+          gather3<L>([&](int a) -> const Vec3& { return f(a).xj; }),
+          gather3<L>([&](int a) -> const Vec3& { return f(a).vi; }),
+          gather3<L>([&](int a) -> const Vec3& { return f(a).vj; }),
+          gather3<L>([&](int a) -> const Vec3& { return f(a).wi; }),
+          gather3<L>([&](int a) -> const Vec3& { return f(a).wj; }),
+          gather<L>([&](int a) { return f(a).Ri; }), gather<L>([&](int a) { return f(a).Rj; })};
 }
+// And back, pair by pair.
+template <class L>
+struct PairSpill {
+  Spill3<L> xi, xj, vi, vj, wi, wj;
+  Spill<L> Ri, Rj;
+  explicit PairSpill(const PairLanes<L>& k)
+      : xi(k.xi), xj(k.xj), vi(k.vi), vj(k.vj), wi(k.wi), wj(k.wj), Ri(k.Ri), Rj(k.Rj) {}
+  PairKinematics operator[](int a) const {
+    return {xi[a], xj[a], vi[a], vj[a], wi[a], wj[a], Ri.lane[a], Rj.lane[a]};
+  }
+};
 
 }  // namespace crumble

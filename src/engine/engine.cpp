@@ -1,5 +1,6 @@
 #include "engine/engine.hpp"
 
+#include "core/lanes_avx.hpp"
 #include "physics/damping_local.hpp"
 
 #include <algorithm>
@@ -132,44 +133,64 @@ PairKinematics kinematics(const Scene& s, Index i, Index j) {
   return {s.x[i], s.x[j], s.v[i], s.v[j], s.w[i], s.w[j], s.r[i], s.r[j]};
 }
 
-// flatten (on the three passes below): the kernels and their helpers inline into the loops;
-// out of line, g++ -O2 passes the kinematics and the results through memory at every call.
-// Inlining is value-neutral (-ffp-contract=off, SSE2). Splitting a loop into a compute pass
-// storing per-pair forces and an in-order scatter pass measured 2-3% slower than these fused
-// loops (validation/bench/README.md).
+// The kinematics of W pairs (i[a], j[a]) on lanes, read straight from the ball arrays.
+template <class L>
+PairLanes<L> scene_lanes(const Scene& s, const Index* i, const Index* j) {
+  auto of3 = [&](const std::vector<Vec3>& u, const Index* b) {
+    return gather3<L>([&](int a) -> const Vec3& { return u[std::size_t(b[a])]; });
+  };
+  auto of = [&](const Index* b) { return gather<L>([&](int a) { return s.r[std::size_t(b[a])]; }); };
+  return {of3(s.x, i), of3(s.x, j), of3(s.v, i), of3(s.v, j), of3(s.w, i), of3(s.w, j), of(i), of(j)};
+}
+
+// The passes below are written once over the lane type L and instantiated twice: with Lane2
+// in functions for any x86-64 CPU and with Lane4 in functions with the "avx" target
+// (core/lanes_avx.hpp); compute_forces calls one pair or the other (kernel_lanes).
+// flatten: the kernels and their helpers inline into the loops (and so become AVX code in the
+// AVX pair); out of line, g++ -O2 passes the kinematics and the results through memory at
+// every call. Inlining is value-neutral (-ffp-contract=off). Splitting a loop into a compute
+// pass storing per-pair forces and an in-order scatter pass measured 2-3% slower than these
+// fused loops (validation/bench/README.md).
 inline void apply_contact(Scene& s, EnergyLedger& E, const Pair& p, const PairForces& F) {
   s.f[p.i] += F.Fi; s.f[p.j] += F.Fj;
   s.t[p.i] += F.Ti; s.t[p.j] += F.Tj;
   E.friction += F.slip;
 }
 
-// Overlapping pairs are stepped two at a time (contact_linear_step2, two lanes) and applied in
+// Overlapping pairs are stepped W at a time (contact_linear_steps, W lanes) and applied in
 // pair order, so every sum is that of a one-at-a-time loop, bit for bit. A pair that stopped
 // overlapping releases its shear spring at once; that touches only its own state and the
 // released-energy sum, which keeps its pair order too.
-[[gnu::flatten]] void contact_pass(Scene& s, EnergyLedger& E) {
-  Pair* waiting = nullptr;  // an overlapping pair not yet stepped, for the next one's lane
+template <class L>
+void contact_pass(Scene& s, EnergyLedger& E) {
+  constexpr int W = L::width;
+  Pair* waiting[W];  // overlapping pairs not yet stepped, in pair order
+  int n = 0;
   for (Pair& p : s.pairs) {
     const double R = s.r[p.i] + s.r[p.j];
     if ((s.x[p.j] - s.x[p.i]).squaredNorm() < R * R) {
-      if (!waiting) {
-        waiting = &p;
-        continue;
+      waiting[n++] = &p;
+      if (n < W) continue;
+      LinearContactParams q[W];
+      ContactState* state[W];
+      Index i[W], j[W];
+      for (int a = 0; a < W; ++a) {
+        q[a] = {waiting[a]->Kn, waiting[a]->Ks, waiting[a]->mu};
+        state[a] = &waiting[a]->state;
+        i[a] = waiting[a]->i;
+        j[a] = waiting[a]->j;
       }
-      const Pair& q = *waiting;
-      const PairForces2 F = contact_linear_step2(
-          {q.Kn, q.Ks, q.mu}, waiting->state, kinematics(s, q.i, q.j), {p.Kn, p.Ks, p.mu},
-          p.state, kinematics(s, p.i, p.j), s.dt);
-      apply_contact(s, E, q, F.first);
-      apply_contact(s, E, p, F.second);
-      waiting = nullptr;
+      PairForces F[W];
+      contact_linear_steps<L>(q, state, scene_lanes<L>(s, i, j), s.dt, F);
+      for (int a = 0; a < W; ++a) apply_contact(s, E, *waiting[a], F[a]);
+      n = 0;
     } else if (p.state.active) {
       E.contact_released += 0.5 * p.state.Fs.squaredNorm() / p.Ks;
       p.state = ContactState{};
     }
   }
-  if (waiting) {
-    Pair& q = *waiting;
+  for (int a = 0; a < n; ++a) {  // the last few, one at a time
+    Pair& q = *waiting[a];
     apply_contact(s, E, q, contact_linear_step({q.Kn, q.Ks, q.mu}, q.state, kinematics(s, q.i, q.j), s.dt));
   }
 }
@@ -201,34 +222,50 @@ BondParams bond_params_now(const Scene& s, const Bond& B) {
   return q;
 }
 
-// The intact bonds two at a time through the two-lane kernel (core/lanes.hpp), the last odd
-// one alone; the outcomes are applied in bond order, so the sums onto each ball are those of
-// a one-at-a-time loop, bit for bit (bond_parallel_step2). Two lanes take 0.66x the time of
+// The intact bonds W at a time through the W-lane kernel (core/lanes.hpp), the last few one
+// at a time; the outcomes are applied in bond order, so the sums onto each ball are those of
+// a one-at-a-time loop, bit for bit (bond_parallel_steps). Two lanes take 0.66x the time of
 // the one-bond loop (physics/bond_parallel.hpp; validation/bench/README.md).
-[[gnu::flatten]] void bond_pass(Simulation& sim) {
+template <class L>
+void bond_pass(Simulation& sim) {
+  constexpr int W = L::width;
   Scene& s = sim.scene;
-  const std::size_t nb = s.bonds.size();
-  auto next_intact = [&](std::size_t b) {
-    while (b < nb && !s.bonds[b].state.intact) ++b;
-    return b;
-  };
-  for (std::size_t b0 = next_intact(0); b0 < nb;) {
-    Bond& B0 = s.bonds[b0];
-    const BondParams q0 = bond_params_now(s, B0);
-    const std::size_t b1 = next_intact(b0 + 1);
-    if (b1 == nb) {
-      apply_bond(sim, b0, bond_parallel_step(q0, B0.state, kinematics(s, B0.i, B0.j), s.dt));
-      break;
+  std::size_t waiting[W];  // intact bonds not yet stepped, in bond order
+  int n = 0;
+  for (std::size_t b = 0; b < s.bonds.size(); ++b) {
+    if (!s.bonds[b].state.intact) continue;
+    waiting[n++] = b;
+    if (n < W) continue;
+    BondParams q[W];
+    const BondParams* qp[W];
+    BondState* state[W];
+    Index i[W], j[W];
+    for (int a = 0; a < W; ++a) {
+      Bond& B = s.bonds[waiting[a]];
+      q[a] = bond_params_now(s, B);
+      qp[a] = &q[a];
+      state[a] = &B.state;
+      i[a] = B.i;
+      j[a] = B.j;
     }
-    Bond& B1 = s.bonds[b1];
-    const BondResult2 F = bond_parallel_step2(q0, B0.state, kinematics(s, B0.i, B0.j),
-                                              bond_params_now(s, B1), B1.state,
-                                              kinematics(s, B1.i, B1.j), s.dt);
-    apply_bond(sim, b0, F.first);
-    apply_bond(sim, b1, F.second);
-    b0 = next_intact(b1 + 1);
+    BondResult F[W];
+    bond_parallel_steps<L>(qp, state, scene_lanes<L>(s, i, j), s.dt, F);
+    for (int a = 0; a < W; ++a) apply_bond(sim, waiting[a], F[a]);
+    n = 0;
+  }
+  for (int a = 0; a < n; ++a) {  // the last few, one at a time
+    Bond& B = s.bonds[waiting[a]];
+    apply_bond(sim, waiting[a], bond_parallel_step(bond_params_now(s, B), B.state,
+                                                   kinematics(s, B.i, B.j), s.dt));
   }
 }
+
+[[gnu::flatten]] void contact_pass2(Scene& s, EnergyLedger& E) { contact_pass<Lane2>(s, E); }
+[[gnu::flatten]] void bond_pass2(Simulation& sim) { bond_pass<Lane2>(sim); }
+[[CRUMBLE_AVX, gnu::flatten]] void contact_pass4(Scene& s, EnergyLedger& E) { contact_pass<Lane4>(s, E); }
+[[CRUMBLE_AVX, gnu::flatten]] void bond_pass4(Simulation& sim) { bond_pass<Lane4>(sim); }
+
+int lanes_in_use = cpu_has_avx() ? 4 : 2;
 
 [[gnu::flatten]] void wall_pass(Scene& s, EnergyLedger& E) {
   for (Wall& W : s.walls) { W.force.setZero(); W.contacts = 0; }
@@ -254,6 +291,16 @@ BondParams bond_params_now(const Scene& s, const Bond& B) {
 
 }  // namespace
 
+int kernel_lanes() { return lanes_in_use; }
+
+void set_kernel_lanes(int lanes) {
+  if (lanes != 2 && lanes != 4)
+    throw std::invalid_argument("kernel lanes: " + std::to_string(lanes) + " (allowed: 2 or 4)");
+  if (lanes == 4 && !cpu_has_avx())
+    throw std::invalid_argument("kernel lanes: 4 needs AVX, which this CPU does not report");
+  lanes_in_use = lanes;
+}
+
 void compute_forces(Simulation& sim) {
   Scene& s = sim.scene;
   EnergyLedger& E = sim.ledger;
@@ -261,8 +308,13 @@ void compute_forces(Simulation& sim) {
   for (std::size_t a = 0; a < N; ++a) { s.f[a].setZero(); s.t[a].setZero(); }
 
   // The order of the sums onto each ball: contacts, then bonds, each in (i, j) order, then walls.
-  contact_pass(s, E);
-  bond_pass(sim);
+  if (lanes_in_use == 4) {
+    contact_pass4(s, E);
+    bond_pass4(sim);
+  } else {
+    contact_pass2(s, E);
+    bond_pass2(sim);
+  }
   wall_pass(s, E);
 }
 

@@ -198,29 +198,49 @@ inline void store(const BondLanes<double>& b, BondState& s) {
   s.Fbn = b.Fbn; s.Mbn = b.Mbn; s.Fbs = b.Fbs.vec(); s.Mbs = b.Mbs.vec(); s.n = b.n.vec();
 }
 
-// The same for two bonds (lane 0 and lane 1).
-inline BondLanes<Lane2> bond_lanes(const BondParams& p0, const BondState& s0,
-                                   const BondParams& p1, const BondState& s1) {
-  const Lane2 kn = Lane2::of(p0.kn_bar, p1.kn_bar), ks = Lane2::of(p0.ks_bar, p1.ks_bar);
-  return {kn * Lane2::of(s0.A, s1.A), ks * Lane2::of(s0.A, s1.A), ks * Lane2::of(s0.J, s1.J),
-          kn * Lane2::of(s0.I, s1.I), Lane2::of(s0.inv_A, s1.inv_A),
-          Lane2::of(s0.Rb_by_I, s1.Rb_by_I), Lane2::of(s0.Rb_by_J, s1.Rb_by_J),
-          Lane2::of(s0.Fbn, s1.Fbn), Lane2::of(s0.Mbn, s1.Mbn), lanes(s0.Fbs, s1.Fbs),
-          lanes(s0.Mbs, s1.Mbs), lanes(s0.n, s1.n)};
+// The same for W bonds, one per lane (any lane type L of core/lanes.hpp, W = L::width).
+template <class L>
+inline BondLanes<L> bond_lanes(const BondParams* const* p, BondState* const* s) {
+  auto of = [&](auto field) { return gather<L>([&](int a) { return field(*p[a], *s[a]); }); };
+  auto of3 = [&](auto field) { return gather3<L>([&](int a) -> const Vec3& { return field(*s[a]); }); };
+  const L kn = of([](const BondParams& q, const BondState&) { return q.kn_bar; });
+  const L ks = of([](const BondParams& q, const BondState&) { return q.ks_bar; });
+  const L A = of([](const BondParams&, const BondState& b) { return b.A; });
+  return {kn * A,
+          ks * A,
+          ks * of([](const BondParams&, const BondState& b) { return b.J; }),
+          kn * of([](const BondParams&, const BondState& b) { return b.I; }),
+          of([](const BondParams&, const BondState& b) { return b.inv_A; }),
+          of([](const BondParams&, const BondState& b) { return b.Rb_by_I; }),
+          of([](const BondParams&, const BondState& b) { return b.Rb_by_J; }),
+          of([](const BondParams&, const BondState& b) { return b.Fbn; }),
+          of([](const BondParams&, const BondState& b) { return b.Mbn; }),
+          of3([](const BondState& b) -> const Vec3& { return b.Fbs; }),
+          of3([](const BondState& b) -> const Vec3& { return b.Mbs; }),
+          of3([](const BondState& b) -> const Vec3& { return b.n; })};
 }
-inline void store(const BondLanes<Lane2>& b, BondState& s0, BondState& s1) {
-  s0.Fbn = b.Fbn.lane0(); s0.Mbn = b.Mbn.lane0();
-  s0.Fbs = lane0(b.Fbs); s0.Mbs = lane0(b.Mbs); s0.n = lane0(b.n);
-  s1.Fbn = b.Fbn.lane1(); s1.Mbn = b.Mbn.lane1();
-  s1.Fbs = lane1(b.Fbs); s1.Mbs = lane1(b.Mbs); s1.n = lane1(b.n);
+template <class L>
+inline void store(const BondLanes<L>& b, BondState* const* s) {
+  const Spill<L> Fbn(b.Fbn), Mbn(b.Mbn);
+  const Spill3<L> Fbs(b.Fbs), Mbs(b.Mbs), n(b.n);
+  for (int a = 0; a < L::width; ++a) {
+    s[a]->Fbn = Fbn.lane[a]; s[a]->Mbn = Mbn.lane[a];
+    s[a]->Fbs = Fbs[a]; s[a]->Mbs = Mbs[a]; s[a]->n = n[a];
+  }
 }
-template <int lane>
-inline BondLanesStep<double> lane_of(const BondLanesStep<Lane2>& r) {
-  auto get = [](Lane2 a) { return lane == 0 ? a.lane0() : a.lane1(); };
-  auto get3 = [&](const V3<Lane2>& a) { return V3<double>(get(a.x), get(a.y), get(a.z)); };
-  return {get3(r.Fj), get3(r.Ti), get3(r.Tj), get(r.sigma_max), get(r.tau_max),
-          get(r.dUn), get(r.dTn), get3(r.dUs), get3(r.dTs)};
-}
+// A step's outputs taken apart by lane.
+template <class L>
+struct BondStepSpill {
+  Spill3<L> Fj, Ti, Tj, dUs, dTs;
+  Spill<L> sigma_max, tau_max, dUn, dTn;
+  explicit BondStepSpill(const BondLanesStep<L>& r)
+      : Fj(r.Fj), Ti(r.Ti), Tj(r.Tj), dUs(r.dUs), dTs(r.dTs), sigma_max(r.sigma_max),
+        tau_max(r.tau_max), dUn(r.dUn), dTn(r.dTn) {}
+  BondLanesStep<double> operator[](int a) const {
+    return {V3<double>(Fj[a]), V3<double>(Ti[a]), V3<double>(Tj[a]), sigma_max.lane[a],
+            tau_max.lane[a], dUn.lane[a], dTn.lane[a], V3<double>(dUs[a]), V3<double>(dTs[a])};
+  }
+};
 
 // The failure check and the result of one bond's step (s already updated by bond_lanes_step).
 // Failure (SPEC 3) is checked after the update, tensile first; a bond that fails carries
@@ -266,21 +286,26 @@ inline BondResult bond_parallel_step(const BondParams& p, BondState& s, const Pa
   return bond_outcome(p, s, r);
 }
 
-// Two bonds at once on the two lanes of the same kernel: bit for bit the results of two calls
-// of bond_parallel_step (tests/property/test_bond_parallel.cpp, TwoLanesAreTwoSingleSteps).
-// Faster: each instruction does the work of two bonds (54 against 82 ns per bond, above).
-struct BondResult2 {
-  BondResult first, second;
-};
-inline BondResult2 bond_parallel_step2(const BondParams& p0, BondState& s0, const PairKinematics& k0,
-                                       const BondParams& p1, BondState& s1, const PairKinematics& k1,
-                                       double dt) {
-  if (!s0.intact || !s1.intact)
-    return {bond_parallel_step(p0, s0, k0, dt), bond_parallel_step(p1, s1, k1, dt)};
-  BondLanes<Lane2> b = bond_lanes(p0, s0, p1, s1);
-  const BondLanesStep<Lane2> r = bond_lanes_step(b, pair_lanes(k0, k1), dt);
-  store(b, s0, s1);
-  return {bond_outcome(p0, s0, lane_of<0>(r)), bond_outcome(p1, s1, lane_of<1>(r))};
+// W bonds at once on the W lanes of the same kernel (L = Lane2: W = 2; L = Lane4 from an AVX
+// caller, core/lanes_avx.hpp: W = 4): p, s and out hold W entries, lane a of k is bond a's
+// kinematics. Bit for bit the results of W calls of bond_parallel_step
+// (tests/property/test_bond_parallel.cpp, LanesAreSingleSteps), and faster: each instruction
+// does the work of W bonds (54 against 82 ns per bond with two lanes, above).
+template <class L>
+inline void bond_parallel_steps(const BondParams* const* p, BondState* const* s,
+                                const PairLanes<L>& k, double dt, BondResult* out) {
+  bool intact = true;
+  for (int a = 0; a < L::width; ++a) intact = intact && s[a]->intact;
+  if (!intact) {  // not in the engine, which steps only intact bonds on lanes
+    const PairSpill<L> one(k);
+    for (int a = 0; a < L::width; ++a) out[a] = bond_parallel_step(*p[a], *s[a], one[a], dt);
+    return;
+  }
+  BondLanes<L> b = bond_lanes<L>(p, s);
+  const BondLanesStep<L> r = bond_lanes_step(b, k, dt);
+  store(b, s);
+  const BondStepSpill<L> lane(r);
+  for (int a = 0; a < L::width; ++a) out[a] = bond_outcome(*p[a], *s[a], lane[a]);
 }
 
 }  // namespace crumble

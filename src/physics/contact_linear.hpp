@@ -28,7 +28,8 @@ struct ContactState {
   bool active = false;     // overlapping at the last update
 };
 
-// The force law alone, over lanes (core/lanes.hpp: T = double for one contact, Lane2 for two).
+// The force law alone, over lanes (core/lanes.hpp: T = double for one contact, Lane2 or Lane4
+// for several).
 // Un: overlap (> 0); dUs: shear displacement increment of j relative to i in the new plane (m);
 // Fs_rot: the stored shear force already carried onto the new plane.
 // Friction dissipation (SPEC 7): with the slip part dUs_slip = dUs - dUs_elastic and
@@ -113,15 +114,23 @@ inline ContactLanes<double> contact_lanes(const LinearContactParams& p, const Co
 inline void store(const ContactLanes<double>& c, ContactState& s) {
   s.Fs = c.Fs.vec(); s.n = c.n.vec(); s.Fn = c.Fn; s.active = true;
 }
-inline ContactLanes<Lane2> contact_lanes(const LinearContactParams& p0, const ContactState& s0,
-                                         const LinearContactParams& p1, const ContactState& s1) {
-  return {Lane2::of(p0.Kn, p1.Kn), Lane2::of(p0.Ks, p1.Ks), Lane2::of(p0.mu, p1.mu),
-          lanes(s0.Fs, s1.Fs), lanes(s0.n, s1.n), Lane2::of(s0.Fn, s1.Fn),
-          Mask2::of(s0.active, s1.active)};
+// W contacts, one per lane (any lane type L, W = L::width).
+template <class L>
+inline ContactLanes<L> contact_lanes(const LinearContactParams* p, ContactState* const* s) {
+  return {gather<L>([&](int a) { return p[a].Kn; }), gather<L>([&](int a) { return p[a].Ks; }),
+          gather<L>([&](int a) { return p[a].mu; }),
+          gather3<L>([&](int a) -> const Vec3& { return s[a]->Fs; }),
+          gather3<L>([&](int a) -> const Vec3& { return s[a]->n; }),
+          gather<L>([&](int a) { return s[a]->Fn; }),
+          gather_mask<L>([&](int a) { return s[a]->active; })};
 }
-inline void store(const ContactLanes<Lane2>& c, ContactState& s0, ContactState& s1) {
-  s0.Fs = lane0(c.Fs); s0.n = lane0(c.n); s0.Fn = c.Fn.lane0(); s0.active = true;
-  s1.Fs = lane1(c.Fs); s1.n = lane1(c.n); s1.Fn = c.Fn.lane1(); s1.active = true;
+template <class L>
+inline void store(const ContactLanes<L>& c, ContactState* const* s) {
+  const Spill3<L> Fs(c.Fs), n(c.n);
+  const Spill<L> Fn(c.Fn);
+  for (int a = 0; a < L::width; ++a) {
+    s[a]->Fs = Fs[a]; s[a]->n = n[a]; s[a]->Fn = Fn.lane[a]; s[a]->active = true;
+  }
 }
 
 inline Vec3 update_contact(const LinearContactParams& p, ContactState& s, const Vec3& n,
@@ -182,19 +191,19 @@ inline PairForces contact_linear_step(const LinearContactParams& p, ContactState
   return pair_forces(r);
 }
 
-// Two overlapping pairs at once on the two lanes: bit for bit two contact_linear_step calls
-// (tests/property/test_contact_linear.cpp, TwoLanesAreTwoSingleSteps).
-struct PairForces2 {
-  PairForces first, second;
-};
-inline PairForces2 contact_linear_step2(const LinearContactParams& p0, ContactState& s0,
-                                        const PairKinematics& k0, const LinearContactParams& p1,
-                                        ContactState& s1, const PairKinematics& k1, double dt) {
-  ContactLanes<Lane2> c = contact_lanes(p0, s0, p1, s1);
-  const ContactLanesStep<Lane2> r = contact_lanes_step(c, pair_lanes(k0, k1), dt);
-  store(c, s0, s1);
-  return {{-lane0(r.Fj), lane0(r.Fj), lane0(r.Ti), lane0(r.Tj), r.slip.lane0()},
-          {-lane1(r.Fj), lane1(r.Fj), lane1(r.Ti), lane1(r.Tj), r.slip.lane1()}};
+// W overlapping pairs at once on the W lanes (L = Lane2: W = 2; L = Lane4 from an AVX caller,
+// core/lanes_avx.hpp: W = 4); p, s and out hold W entries, lane a of k is pair a's kinematics.
+// Bit for bit W contact_linear_step calls (tests/property/test_contact_linear.cpp,
+// LanesAreSingleSteps).
+template <class L>
+inline void contact_linear_steps(const LinearContactParams* p, ContactState* const* s,
+                                 const PairLanes<L>& k, double dt, PairForces* out) {
+  ContactLanes<L> c = contact_lanes<L>(p, s);
+  const ContactLanesStep<L> r = contact_lanes_step(c, k, dt);
+  store(c, s);
+  const Spill3<L> Fj(r.Fj), Ti(r.Ti), Tj(r.Tj);
+  const Spill<L> slip(r.slip);
+  for (int a = 0; a < L::width; ++a) out[a] = {-Fj[a], Fj[a], Ti[a], Tj[a], slip.lane[a]};
 }
 
 struct WallForce {

@@ -4,8 +4,11 @@
 
 #include <Eigen/Geometry>
 #include <cstdio>
+#include <cstring>
 
+#include "core/lanes_avx.hpp"
 #include "engine/scene_build.hpp"
+#include "protocol/stages.hpp"
 #include "support/scene_builders.hpp"
 
 using namespace crumble;
@@ -69,4 +72,33 @@ TEST(Determinism, RigidMotionGivesMovedResult) {
   EXPECT_LE(err_x, 1e-9 * scale_x);
   EXPECT_LE(err_v, 1e-9 * scale_v);
   EXPECT_GT(a.ledger.friction, 0.0);  // the case exercised the shear springs
+}
+
+// The pair kernels run two pairs per instruction (SSE2) or four (AVX) (engine.hpp,
+// kernel_lanes): a crushing run of 8 agglomerates, isotropic compression then shearing that
+// breaks bonds, must give the same bits either way: state, every break and every ledger term.
+TEST(Determinism, TwoAndFourLanesGiveTheSameBits) {
+  const SceneSpec spec = crushing_spec();
+  ASSERT_TRUE(cpu_has_avx()) << "the four-lane kernels need AVX";
+  Simulation runs[2] = {build_simulation(spec), build_simulation(spec)};
+  for (int k = 0; k < 2; ++k) {
+    set_kernel_lanes(k == 0 ? 2 : 4);
+    run_stages(runs[k], spec, {});
+  }
+  set_kernel_lanes(4);
+  const Simulation &two = runs[0], &four = runs[1];
+  ASSERT_GT(two.breaks.size(), 0u) << "the test needs bonds to break";
+  EXPECT_EQ(state_hash(two.scene), state_hash(four.scene));
+  ASSERT_EQ(two.breaks.size(), four.breaks.size());
+  for (std::size_t b = 0; b < two.breaks.size(); ++b) {
+    EXPECT_EQ(two.breaks[b].step, four.breaks[b].step);
+    EXPECT_EQ(two.breaks[b].bond, four.breaks[b].bond);
+    EXPECT_EQ(std::memcmp(&two.breaks[b].energy, &four.breaks[b].energy, sizeof(double)), 0);
+  }
+  const EnergyLedger &a = two.ledger, &b = four.ledger;
+  const double terms[2][9] = {
+      {a.boundary, a.body, a.friction, a.damping, a.bond_released, a.contact_released, a.strain, a.bond, a.kinetic},
+      {b.boundary, b.body, b.friction, b.damping, b.bond_released, b.contact_released, b.strain, b.bond, b.kinetic}};
+  EXPECT_EQ(std::memcmp(terms[0], terms[1], sizeof(terms[0])), 0);
+  EXPECT_GT(a.friction, 0.0);  // slips happened, so the slip branch of the kernel ran
 }

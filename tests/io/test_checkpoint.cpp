@@ -82,20 +82,9 @@ void check_resume(const SceneSpec& spec, const Recorded& straight, const std::ve
   }
 }
 
-// 8 agglomerates at 1 MPa: isotropic compression with unbreakable bonds, then shearing that
-// breaks bonds, with stage friction.
+// The crushing run of the support builders, with every output.
 SceneSpec crushing_spec() {
-  SceneSpec s = test::small_specimen_spec(8, 7.3e-3, true, 5);
-  StageSpec iso = test::isotropic_prep_stage(1.0e6);
-  iso.unbalanced_ratio = 1e-2;  // a looser equilibrium than the paper's: a shorter test
-  StageSpec shear;
-  shear.name = "shear";
-  shear.kind = StageKind::triaxial;
-  shear.confining_stress = 1.0e6;
-  shear.friction = 0.6;
-  shear.platen_velocity = 0.2;  // m/s: fast, so that bonds break within a short test
-  shear.axial_strain = 0.03;
-  s.stages = {iso, shear};
+  SceneSpec s = test::crushing_spec();
   s.output.history_every = 250;
   s.output.psd_at_strain = {0.0, 0.01, 0.02};
   return s;

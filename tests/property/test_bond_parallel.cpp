@@ -15,6 +15,7 @@
 #include <cstring>
 #include <vector>
 
+#include "core/lanes_avx.hpp"
 #include "physics/bond_parallel.hpp"
 
 namespace crumble {
@@ -485,10 +486,11 @@ RC_GTEST_PROP(BondParallel, RigidRotationCarriesTheStoredForces, ()) {
   RC_ASSERT((s.Mbs - Ms_ref).norm() <= round * M0);
 }
 
-// The engine steps bonds two at a time (bond_parallel_step2, core/lanes.hpp). Two random
-// bonds with random preloads (some over half their strength, so that breaks happen in either
-// lane, at different steps, and a broken one then rides along) and random motions: every
-// state and result must be the bits of two separate bond_parallel_step calls.
+// The engine steps bonds W at a time (bond_parallel_steps, core/lanes.hpp: W = 2 with SSE2,
+// 4 with AVX). W random bonds with random preloads (some over half their strength, so that
+// breaks happen in any lane, at different steps, and a broken one then rides along) and
+// random motions: every state and result must be the bits of W separate bond_parallel_step
+// calls.
 bool same_bits(const Vec3& a, const Vec3& b) { return std::memcmp(a.data(), b.data(), 3 * sizeof(double)) == 0; }
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
 bool same_bits(const BondState& a, const BondState& b) {
@@ -499,39 +501,65 @@ bool same_bits(const BondResult& a, const BondResult& b) {
   return same_bits(a.Fi, b.Fi) && same_bits(a.Fj, b.Fj) && same_bits(a.Ti, b.Ti) &&
          same_bits(a.Tj, b.Tj) && a.broke == b.broke && same_bits(a.released, b.released);
 }
-RC_GTEST_PROP(BondParallel, TwoLanesAreTwoSingleSteps, ()) {
-  Pair q[2] = {draw_pair(*rc::gen::arbitrary<bool>()), draw_pair(true)};
-  q[1].dt = q[0].dt;  // one time step for both, as in the engine
-  BondState lane[2], single[2];
-  PairKinematics k[2];
-  for (int a = 0; a < 2; ++a) {
+// W bonds on lanes against W single steps; step(p, s, k, dt, out) runs the lanes.
+template <int W, class Step>
+void check_lanes_are_single_steps(Step&& step) {
+  Pair q[W];
+  q[0] = draw_pair(*rc::gen::arbitrary<bool>());
+  for (int a = 1; a < W; ++a) {
+    q[a] = draw_pair(true);
+    q[a].dt = q[0].dt;  // one time step for all, as in the engine
+  }
+  BondState lane[W], single[W];
+  PairKinematics k[W];
+  const BondParams* p[W];
+  BondState* s[W];
+  for (int a = 0; a < W; ++a) {
     lane[a] = bond_of(q[a]);
     preload(lane[a]);
     lane[a].Fbn *= draw(0.0, 0.9) * q[a].p.sigma_c * lane[a].A / 5.0;  // up to 0.9 of sigma_c
     single[a] = lane[a];
     k[a] = q[a].k;
+    p[a] = &q[a].p;
+    s[a] = &lane[a];
   }
   const std::vector<Motion> h = draw_history();
-  bool broke[2] = {false, false};
-  for (std::size_t step = 0; step < h.size(); ++step) {
-    for (int a = 0; a < 2; ++a) {
-      const Motion& m = h[(step + std::size_t(a) * 7) % h.size()];  // different motions
+  bool broke[W] = {};
+  for (std::size_t n = 0; n < h.size(); ++n) {
+    for (int a = 0; a < W; ++a) {
+      const Motion& m = h[(n + std::size_t(a) * 7) % h.size()];  // different motions
       k[a].vi = m.vi; k[a].vj = m.vj; k[a].wi = m.wi; k[a].wj = m.wj;
       k[a].xi += q[a].dt * k[a].vi;
       k[a].xj += q[a].dt * k[a].vj;
     }
-    const BondResult2 two = bond_parallel_step2(q[0].p, lane[0], k[0], q[1].p, lane[1], k[1], q[0].dt);
-    const BondResult one0 = bond_parallel_step(q[0].p, single[0], k[0], q[0].dt);
-    const BondResult one1 = bond_parallel_step(q[1].p, single[1], k[1], q[0].dt);
-    RC_ASSERT(same_bits(two.first, one0));
-    RC_ASSERT(same_bits(two.second, one1));
-    RC_ASSERT(same_bits(lane[0], single[0]));
-    RC_ASSERT(same_bits(lane[1], single[1]));
-    broke[0] = broke[0] || two.first.broke != BreakMode::none;
-    broke[1] = broke[1] || two.second.broke != BreakMode::none;
+    BondResult lanes_out[W];
+    step(p, s, k, q[0].dt, lanes_out);
+    for (int a = 0; a < W; ++a) {
+      const BondResult one = bond_parallel_step(q[a].p, single[a], k[a], q[0].dt);
+      RC_ASSERT(same_bits(lanes_out[a], one));
+      RC_ASSERT(same_bits(lane[a], single[a]));
+      broke[a] = broke[a] || one.broke != BreakMode::none;
+    }
   }
   RC_CLASSIFY(broke[0], "lane 0 broke");
-  RC_CLASSIFY(broke[1], "lane 1 broke");
+  RC_CLASSIFY(broke[W - 1], "last lane broke");
+}
+RC_GTEST_PROP(BondParallel, TwoLanesAreTwoSingleSteps, ()) {
+  check_lanes_are_single_steps<2>([](const BondParams* const* p, BondState* const* s,
+                                     const PairKinematics* k, double dt, BondResult* out) {
+    bond_parallel_steps<Lane2>(p, s, pair_lanes<Lane2>([&](int a) -> const PairKinematics& { return k[a]; }), dt, out);
+  });
+}
+// The AVX kernel needs an AVX caller that inlines it (core/lanes_avx.hpp).
+[[CRUMBLE_AVX, gnu::flatten]] void bond_steps4(const BondParams* const* p, BondState* const* s,
+                                                const PairKinematics* k, double dt, BondResult* out) {
+  bond_parallel_steps<Lane4>(p, s, pair_lanes<Lane4>([&](int a) -> const PairKinematics& { return k[a]; }), dt, out);
+}
+RC_GTEST_PROP(BondParallel, FourLanesAreFourSingleSteps, ()) {
+  // The engine runs four lanes exactly on CPUs with AVX (kernel_lanes); every x86-64 CPU
+  // since 2011 has it, so a CPU without it fails here rather than skip the check.
+  RC_ASSERT(cpu_has_avx());
+  check_lanes_are_single_steps<4>(bond_steps4);
 }
 
 // The lanes give rotate_onto_plane's bits too, including a flip beyond 120 degrees (no tilt).

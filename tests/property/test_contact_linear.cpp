@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <cstring>
 
+#include "core/lanes_avx.hpp"
 #include "physics/contact_linear.hpp"
 #include "physics/damping_local.hpp"
 
@@ -188,9 +189,9 @@ RC_GTEST_PROP(DampingLocal, IsMinusAlphaAbsFTimesTheSignOfV, ()) {
   }
 }
 
-// The engine steps overlapping pairs two at a time (contact_linear_step2, core/lanes.hpp):
-// every state and result must be the bits of two separate contact_linear_step calls, over
-// steps in which either pair may be fresh or stored, stick or slip.
+// The engine steps overlapping pairs W at a time (contact_linear_steps, core/lanes.hpp: W = 2
+// with SSE2, 4 with AVX): every state and result must be the bits of W separate
+// contact_linear_step calls, over steps in which any pair may be fresh or stored, stick or slip.
 bool same_bits(const Vec3& a, const Vec3& b) { return std::memcmp(a.data(), b.data(), 3 * sizeof(double)) == 0; }
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
 bool same_bits(const ContactState& a, const ContactState& b) {
@@ -200,26 +201,55 @@ bool same_bits(const PairForces& a, const PairForces& b) {
   return same_bits(a.Fi, b.Fi) && same_bits(a.Fj, b.Fj) && same_bits(a.Ti, b.Ti) &&
          same_bits(a.Tj, b.Tj) && same_bits(a.slip, b.slip);
 }
-RC_GTEST_PROP(ContactLinear, TwoLanesAreTwoSingleSteps, ()) {
-  PairCase c[2] = {*pair_case(), *pair_case()};
-  ContactState single[2] = {c[0].s, c[1].s};
+// W pairs on lanes against W single steps; step(p, s, k, out) runs the lanes.
+template <int W, class Step>
+void check_lanes_are_single_steps(Step&& step) {
+  PairCase c[W];
+  ContactState single[W];
+  LinearContactParams p[W];
+  ContactState* s[W];
+  PairKinematics k[W];
+  for (int a = 0; a < W; ++a) {
+    c[a] = *pair_case();
+    single[a] = c[a].s;
+    p[a] = c[a].p;
+    s[a] = &c[a].s;
+  }
   const int steps = *rc::gen::inRange(1, 50);
   bool slipped = false;
   for (int n = 0; n < steps; ++n) {
-    const PairForces2 two = contact_linear_step2(c[0].p, c[0].s, c[0].k, c[1].p, c[1].s, c[1].k, kDt);
-    const PairForces one0 = contact_linear_step(c[0].p, single[0], c[0].k, kDt);
-    const PairForces one1 = contact_linear_step(c[1].p, single[1], c[1].k, kDt);
-    RC_ASSERT(same_bits(two.first, one0));
-    RC_ASSERT(same_bits(two.second, one1));
-    RC_ASSERT(same_bits(c[0].s, single[0]));
-    RC_ASSERT(same_bits(c[1].s, single[1]));
-    slipped = slipped || one0.slip > 0.0 || one1.slip > 0.0;
+    for (int a = 0; a < W; ++a) k[a] = c[a].k;
+    PairForces lanes_out[W];
+    step(p, s, k, lanes_out);
+    for (int a = 0; a < W; ++a) {
+      const PairForces one = contact_linear_step(c[a].p, single[a], c[a].k, kDt);
+      RC_ASSERT(same_bits(lanes_out[a], one));
+      RC_ASSERT(same_bits(c[a].s, single[a]));
+      slipped = slipped || one.slip > 0.0;
+    }
     for (PairCase& q : c) {
       q.k.xj += kDt * q.k.vj;
       q.k.xi += kDt * q.k.vi;
     }
   }
   RC_CLASSIFY(slipped, "a lane slipped");
+}
+RC_GTEST_PROP(ContactLinear, TwoLanesAreTwoSingleSteps, ()) {
+  check_lanes_are_single_steps<2>([](const LinearContactParams* p, ContactState* const* s,
+                                     const PairKinematics* k, PairForces* out) {
+    contact_linear_steps<Lane2>(p, s, pair_lanes<Lane2>([&](int a) -> const PairKinematics& { return k[a]; }), kDt, out);
+  });
+}
+// The AVX kernel needs an AVX caller that inlines it (core/lanes_avx.hpp).
+[[CRUMBLE_AVX, gnu::flatten]] void contact_steps4(const LinearContactParams* p, ContactState* const* s,
+                                                   const PairKinematics* k, PairForces* out) {
+  contact_linear_steps<Lane4>(p, s, pair_lanes<Lane4>([&](int a) -> const PairKinematics& { return k[a]; }), kDt, out);
+}
+RC_GTEST_PROP(ContactLinear, FourLanesAreFourSingleSteps, ()) {
+  // The engine runs four lanes exactly on CPUs with AVX (kernel_lanes); every x86-64 CPU
+  // since 2011 has it, so a CPU without it fails here rather than skip the check.
+  RC_ASSERT(cpu_has_avx());
+  check_lanes_are_single_steps<4>(contact_steps4);
 }
 
 TEST(ContactLinear, SeriesStiffness) {

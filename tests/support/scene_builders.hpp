@@ -101,4 +101,21 @@ inline SceneSpec small_specimen_spec(int n, double edge, bool breakable, std::ui
   return s;
 }
 
+// 8 agglomerates at 1 MPa: isotropic compression with unbreakable bonds, then shearing that
+// breaks bonds (from about 2% axial strain), with stage friction.
+inline SceneSpec crushing_spec(double axial_strain = 0.03) {
+  SceneSpec s = small_specimen_spec(8, 7.3e-3, true, 5);
+  StageSpec iso = isotropic_prep_stage(1.0e6);
+  iso.unbalanced_ratio = 1e-2;  // a looser equilibrium than the paper's: a shorter test
+  StageSpec shear;
+  shear.name = "shear";
+  shear.kind = StageKind::triaxial;
+  shear.confining_stress = 1.0e6;
+  shear.friction = 0.6;
+  shear.platen_velocity = 0.2;  // m/s: fast, so that bonds break within a short test
+  shear.axial_strain = axial_strain;
+  s.stages = {iso, shear};
+  return s;
+}
+
 }  // namespace crumble::test

@@ -13,6 +13,8 @@
 //   bench_engine peak
 //       the core's measured peak for the build's instruction set (SSE2, no -march, no FMA
 //       under -ffp-contract=off): independent two-wide adds and multiplies, flops per ns of CPU.
+// Every mode takes --lanes=2 or --lanes=4 first (before the mode): the width of the pair
+// kernels (engine.hpp, kernel_lanes; default: 4 where the CPU has AVX), same bits either way.
 // Each repeat continues the same run; the median of the repeats is printed. On a shared
 // machine the CPU time (CLOCK_THREAD_CPUTIME_ID) is the steadier figure; compare codes only
 // side by side.
@@ -178,6 +180,12 @@ void time_and_report(Simulation& sim, int steps, int repeats, int frames_every, 
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]).rfind("--lanes=", 0) == 0) {
+    set_kernel_lanes(std::atoi(argv[1] + 8));
+    --argc;
+    ++argv;
+  }
+  std::printf("pair kernels: %d lanes\n", kernel_lanes());
   const std::string mode = argc > 1 ? argv[1] : "pack";
   if (mode == "scene" && argc > 2) {
     const int steps = arg_int(argc, argv, 3, 400), repeats = arg_int(argc, argv, 4, 3);
@@ -205,7 +213,8 @@ int main(int argc, char** argv) {
   } else if (mode == "peak") {
     std::printf("peak: %.2f flops per ns of CPU (two-wide SSE2 adds and multiplies)\n", peak_flops_per_ns());
   } else {
-    std::fprintf(stderr, "usage: bench_engine scene FILE [steps] [repeats] [frames_every]\n"
+    std::fprintf(stderr, "usage: bench_engine [--lanes=2|4] MODE ...\n"
+                         "       bench_engine scene FILE [steps] [repeats] [frames_every]\n"
                          "       bench_engine pack [n] [steps] [repeats] [press] [frames_every]\n"
                          "       bench_engine scaling [steps] [repeats]\n"
                          "       bench_engine peak\n");
