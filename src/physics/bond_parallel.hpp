@@ -245,27 +245,24 @@ struct BondStepSpill {
 // The failure check and the result of one bond's step (s already updated by bond_lanes_step).
 // Failure (SPEC 3) is checked after the update, tensile first; a bond that fails carries
 // nothing this step.
+inline bool bond_fails(const BondParams& p, double sigma_max, double tau_max) {
+  return p.breakable && (sigma_max >= p.sigma_c || tau_max >= p.tau_c);
+}
 inline BondResult bond_outcome(const BondParams& p, BondState& s, const BondLanesStep<double>& r) {
   BondResult out{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), BreakMode::none, 0.0};
-  if (p.breakable) {
-    if (r.sigma_max >= p.sigma_c) {
-      out.broke = BreakMode::tensile;
-    } else if (r.tau_max >= p.tau_c) {
-      out.broke = BreakMode::shear;
-    }
-    if (out.broke != BreakMode::none) {
-      // Released energy (SPEC 7), booked as E_bond_released by the caller: the bond's energy
-      // at the middle of the step in which it broke, E_new + 1/2 F_new . d (d: this step's
-      // increments, F.d = -Fbn dUn + Fbs.dUs + Mbn dTn + Mbs.dTs). The ledger books the balls'
-      // work over [n-1, n] trapezoidally and the broken bond applies nothing at n, so this is
-      // what the balls did not get back; releasing E_new instead would leave 1/2 F_new . d in
-      // the residual at every break, an error of first order in dt. For a pure mode it equals
-      // sqrt(E_old E_new); it is within one increment of the energy at the strength.
-      out.released = bond_energy(p, s) + 0.5 * (-s.Fbn * r.dUn + s.Fbs.dot(r.dUs.vec()) +
-                                                s.Mbn * r.dTn + s.Mbs.dot(r.dTs.vec()));
-      s.intact = false;
-      return out;
-    }
+  if (bond_fails(p, r.sigma_max, r.tau_max)) {
+    out.broke = r.sigma_max >= p.sigma_c ? BreakMode::tensile : BreakMode::shear;
+    // Released energy (SPEC 7), booked as E_bond_released by the caller: the bond's energy
+    // at the middle of the step in which it broke, E_new + 1/2 F_new . d (d: this step's
+    // increments, F.d = -Fbn dUn + Fbs.dUs + Mbn dTn + Mbs.dTs). The ledger books the balls'
+    // work over [n-1, n] trapezoidally and the broken bond applies nothing at n, so this is
+    // what the balls did not get back; releasing E_new instead would leave 1/2 F_new . d in
+    // the residual at every break, an error of first order in dt. For a pure mode it equals
+    // sqrt(E_old E_new); it is within one increment of the energy at the strength.
+    out.released = bond_energy(p, s) + 0.5 * (-s.Fbn * r.dUn + s.Fbs.dot(r.dUs.vec()) +
+                                              s.Mbn * r.dTn + s.Mbs.dot(r.dTs.vec()));
+    s.intact = false;
+    return out;
   }
   out.Fj = r.Fj.vec();
   out.Fi = -out.Fj;
@@ -304,8 +301,18 @@ inline void bond_parallel_steps(const BondParams* const* p, BondState* const* s,
   BondLanes<L> b = bond_lanes<L>(p, s);
   const BondLanesStep<L> r = bond_lanes_step(b, k, dt);
   store(b, s);
-  const BondStepSpill<L> lane(r);
-  for (int a = 0; a < L::width; ++a) out[a] = bond_outcome(*p[a], *s[a], lane[a]);
+  // Breaks are rare: while no lane fails, the forces and moments are all that leave the lanes
+  // (what bond_outcome returns for a bond that holds).
+  const Spill<L> sigma(r.sigma_max), tau(r.tau_max);
+  bool fails = false;
+  for (int a = 0; a < L::width; ++a) fails = fails || bond_fails(*p[a], sigma.lane[a], tau.lane[a]);
+  if (fails) {
+    const BondStepSpill<L> lane(r);
+    for (int a = 0; a < L::width; ++a) out[a] = bond_outcome(*p[a], *s[a], lane[a]);
+    return;
+  }
+  const Spill3<L> Fj(r.Fj), Ti(r.Ti), Tj(r.Tj);
+  for (int a = 0; a < L::width; ++a) out[a] = {-Fj[a], Fj[a], Ti[a], Tj[a], BreakMode::none, 0.0};
 }
 
 }  // namespace crumble
