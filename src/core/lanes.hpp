@@ -114,11 +114,45 @@ inline auto gather_mask(F&& f) {
     return decltype(L() > L())::of(f(int(k))...);
   }(std::make_index_sequence<std::size_t(L::width)>{});
 }
+// Rows: N consecutive doubles at each of W addresses (fields laid out one after another in a
+// struct), value k of lane a being row[a][k]. load_rows turns them into N lane values and
+// store_rows back: one wide load or store per row and a few shuffles (a transpose) in place of
+// N gathers or spills of W scalars. The generic form works for any width and N; the overloads
+// for Lane2 (here) and Lane4 (core/lanes_avx.hpp) transpose. Same values either way.
+template <int N, class L>
+inline void load_rows(const double* const* row, L* v) {
+  for (int k = 0; k < N; ++k) v[k] = gather<L>([&](int a) { return row[a][k]; });
+}
+template <int N>
+  requires(N % 2 == 0)
+inline void load_rows(const double* const* row, Lane2* v) {
+  for (int k = 0; k < N; k += 2) {
+    const __m128d a = _mm_loadu_pd(row[0] + k), b = _mm_loadu_pd(row[1] + k);
+    v[k] = Lane2(_mm_unpacklo_pd(a, b));
+    v[k + 1] = Lane2(_mm_unpackhi_pd(a, b));
+  }
+}
+template <int N>
+  requires(N % 2 == 0)
+inline void store_rows(double* const* row, const Lane2* v) {
+  for (int k = 0; k < N; k += 2) {
+    _mm_storeu_pd(row[0] + k, _mm_unpacklo_pd(v[k].v, v[k + 1].v));
+    _mm_storeu_pd(row[1] + k, _mm_unpackhi_pd(v[k].v, v[k + 1].v));
+  }
+}
+
 template <class L>
 struct Spill {
   alignas(32) double lane[L::width];
   explicit Spill(L a) { a.store(lane); }
 };
+template <int N, class L>
+inline void store_rows(double* const* row, const L* v) {
+  for (int k = 0; k < N; ++k) {
+    const Spill<L> s(v[k]);
+    for (int a = 0; a < L::width; ++a) row[a][k] = s.lane[a];
+  }
+}
 template <class L>
 struct Spill3 {
   Spill<L> x, y, z;

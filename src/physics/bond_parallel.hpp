@@ -17,6 +17,7 @@
 // normal 6 (measured by leaving each out). Four lanes (two SSE2 registers per value) took 70:
 // the kernel is bound by instruction throughput and register spills, not by latency.
 #pragma once
+#include <cstddef>
 #include <cstdint>
 
 #include "core/contact_frame.hpp"
@@ -198,36 +199,45 @@ inline void store(const BondLanes<double>& b, BondState& s) {
   s.Fbn = b.Fbn; s.Mbn = b.Mbn; s.Fbs = b.Fbs.vec(); s.Mbs = b.Mbs.vec(); s.n = b.n.vec();
 }
 
-// The same for W bonds, one per lane (any lane type L of core/lanes.hpp, W = L::width).
+// The same for W bonds, one per lane (any lane type L of core/lanes.hpp, W = L::width). The
+// stored fields from A to n are laid out in a row (checked below), so they move between the
+// bonds and the lanes as rows (load_rows, store_rows: a transpose, not a gather per field).
 template <class L>
 inline BondLanes<L> bond_lanes(const BondParams* const* p, BondState* const* s) {
-  auto of = [&](auto field) { return gather<L>([&](int a) { return field(*p[a], *s[a]); }); };
-  auto of3 = [&](auto field) { return gather3<L>([&](int a) -> const Vec3& { return field(*s[a]); }); };
-  const L kn = of([](const BondParams& q, const BondState&) { return q.kn_bar; });
-  const L ks = of([](const BondParams& q, const BondState&) { return q.ks_bar; });
-  const L A = of([](const BondParams&, const BondState& b) { return b.A; });
-  return {kn * A,
-          ks * A,
-          ks * of([](const BondParams&, const BondState& b) { return b.J; }),
-          kn * of([](const BondParams&, const BondState& b) { return b.I; }),
-          of([](const BondParams&, const BondState& b) { return b.inv_A; }),
-          of([](const BondParams&, const BondState& b) { return b.Rb_by_I; }),
-          of([](const BondParams&, const BondState& b) { return b.Rb_by_J; }),
-          of([](const BondParams&, const BondState& b) { return b.Fbn; }),
-          of([](const BondParams&, const BondState& b) { return b.Mbn; }),
-          of3([](const BondState& b) -> const Vec3& { return b.Fbs; }),
-          of3([](const BondState& b) -> const Vec3& { return b.Mbs; }),
-          of3([](const BondState& b) -> const Vec3& { return b.n; })};
+  const double* row[L::width];
+  for (int a = 0; a < L::width; ++a) row[a] = &s[a]->A;
+  L v[16];  // A I J inv_A Rb_by_I Rb_by_J Fbn Fbs.x Fbs.y Fbs.z Mbn Mbs.x Mbs.y Mbs.z n.x n.y
+  load_rows<16>(row, v);
+  const L nz = gather<L>([&](int a) { return s[a]->n.z(); });
+  const L kn = gather<L>([&](int a) { return p[a]->kn_bar; });
+  const L ks = gather<L>([&](int a) { return p[a]->ks_bar; });
+  return {kn * v[0], ks * v[0], ks * v[2], kn * v[1], v[3], v[4], v[5], v[6], v[10],
+          {v[7], v[8], v[9]}, {v[11], v[12], v[13]}, {v[14], v[15], nz}};
 }
 template <class L>
 inline void store(const BondLanes<L>& b, BondState* const* s) {
-  const Spill<L> Fbn(b.Fbn), Mbn(b.Mbn);
-  const Spill3<L> Fbs(b.Fbs), Mbs(b.Mbs), n(b.n);
-  for (int a = 0; a < L::width; ++a) {
-    s[a]->Fbn = Fbn.lane[a]; s[a]->Mbn = Mbn.lane[a];
-    s[a]->Fbs = Fbs[a]; s[a]->Mbs = Mbs[a]; s[a]->n = n[a];
-  }
+  double* row[L::width];
+  for (int a = 0; a < L::width; ++a) row[a] = &s[a]->Fbn;
+  const L v[8] = {b.Fbn, b.Fbs.x, b.Fbs.y, b.Fbs.z, b.Mbn, b.Mbs.x, b.Mbs.y, b.Mbs.z};
+  store_rows<8>(row, v);
+  for (int a = 0; a < L::width; ++a) row[a] = s[a]->n.data();
+  const L n[2] = {b.n.x, b.n.y};
+  store_rows<2>(row, n);
+  const Spill<L> nz(b.n.z);
+  for (int a = 0; a < L::width; ++a) s[a]->n.z() = nz.lane[a];
 }
+// The row that bond_lanes and store read and write.
+static_assert(offsetof(BondState, I) == offsetof(BondState, A) + 8 &&
+              offsetof(BondState, J) == offsetof(BondState, A) + 16 &&
+              offsetof(BondState, inv_A) == offsetof(BondState, A) + 24 &&
+              offsetof(BondState, Rb_by_I) == offsetof(BondState, A) + 32 &&
+              offsetof(BondState, Rb_by_J) == offsetof(BondState, A) + 40 &&
+              offsetof(BondState, Fbn) == offsetof(BondState, A) + 48 &&
+              offsetof(BondState, Fbs) == offsetof(BondState, A) + 56 &&
+              offsetof(BondState, Mbn) == offsetof(BondState, A) + 80 &&
+              offsetof(BondState, Mbs) == offsetof(BondState, A) + 88 &&
+              offsetof(BondState, n) == offsetof(BondState, A) + 112 && sizeof(Vec3) == 24,
+              "BondState: the fields from A to n must follow one another (bond_lanes, store)");
 // A step's outputs taken apart by lane.
 template <class L>
 struct BondStepSpill {
