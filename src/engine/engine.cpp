@@ -204,59 +204,57 @@ void contact_pass(Scene& s, EnergyLedger& E) {
                         0.5 * (s.x[B.i] + s.x[B.j]), F.released});
 }
 
-// One bond's outcome: a break is booked, else the forces are added to both balls.
-inline void apply_bond(Simulation& sim, std::size_t b, const BondResult& F) {
-  Scene& s = sim.scene;
-  const Bond& B = s.bonds[b];
-  if (F.broke != BreakMode::none) {
-    record_break(sim, b, F);
-    return;
-  }
-  s.f[B.i] += F.Fi; s.f[B.j] += F.Fj;
-  s.t[B.i] += F.Ti; s.t[B.j] += F.Tj;
-}
-
-BondParams bond_params_now(const Scene& s, const Bond& B) {
-  BondParams q = s.bond_params[std::size_t(B.material)];
-  q.breakable = q.breakable && !s.suspend_breakage;
-  return q;
-}
-
 // The intact bonds W at a time through the W-lane kernel (core/lanes.hpp), the last few one
 // at a time; the outcomes are applied in bond order, so the sums onto each ball are those of
 // a one-at-a-time loop, bit for bit (bond_parallel_steps). Two lanes take 0.66x the time of
-// the one-bond loop (physics/bond_parallel.hpp; validation/bench/README.md).
+// the one-bond loop (physics/bond_parallel.hpp; validation/bench/README.md). The arrays are
+// read through local pointers: through the Scene, g++ reloads them at every bond.
 template <class L>
 void bond_pass(Simulation& sim) {
   constexpr int W = L::width;
   Scene& s = sim.scene;
+  // The laws under the current stage: a stage may hold breakage off (SPEC 5).
+  std::vector<BondParams>& law = sim.bond_params_now;
+  law.assign(s.bond_params.begin(), s.bond_params.end());  // no allocation after the first step
+  for (BondParams& q : law) q.breakable = q.breakable && !s.suspend_breakage;
+  Bond* const bonds = s.bonds.data();
+  const std::size_t nb = s.bonds.size();
+  Vec3* const f = s.f.data();
+  Vec3* const t = s.t.data();
+  // One bond's outcome: a break is booked, else the forces are added to both balls.
+  auto apply = [&](std::size_t b, const BondResult& F) {
+    const Bond& B = bonds[b];
+    if (F.broke != BreakMode::none) {
+      record_break(sim, b, F);
+      return;
+    }
+    f[B.i] += F.Fi; f[B.j] += F.Fj;
+    t[B.i] += F.Ti; t[B.j] += F.Tj;
+  };
   std::size_t waiting[W];  // intact bonds not yet stepped, in bond order
   int n = 0;
-  for (std::size_t b = 0; b < s.bonds.size(); ++b) {
-    if (!s.bonds[b].state.intact) continue;
+  for (std::size_t b = 0; b < nb; ++b) {
+    if (!bonds[b].state.intact) continue;
     waiting[n++] = b;
     if (n < W) continue;
-    BondParams q[W];
-    const BondParams* qp[W];
+    const BondParams* q[W];
     BondState* state[W];
     Index i[W], j[W];
     for (int a = 0; a < W; ++a) {
-      Bond& B = s.bonds[waiting[a]];
-      q[a] = bond_params_now(s, B);
-      qp[a] = &q[a];
+      Bond& B = bonds[waiting[a]];
+      q[a] = &law[std::size_t(B.material)];
       state[a] = &B.state;
       i[a] = B.i;
       j[a] = B.j;
     }
-    BondResult F[W];
-    bond_parallel_steps<L>(qp, state, scene_lanes<L>(s, i, j), s.dt, F);
-    for (int a = 0; a < W; ++a) apply_bond(sim, waiting[a], F[a]);
+    bond_parallel_steps<L>(q, state, scene_lanes<L>(s, i, j), s.dt,
+                           [&](int a, const BondResult& F) { apply(waiting[a], F); });
     n = 0;
   }
   for (int a = 0; a < n; ++a) {  // the last few, one at a time
-    Bond& B = s.bonds[waiting[a]];
-    apply_bond(sim, waiting[a], bond_parallel_step(bond_params_now(s, B), B.state,
-                                                   kinematics(s, B.i, B.j), s.dt));
+    Bond& B = bonds[waiting[a]];
+    apply(waiting[a], bond_parallel_step(law[std::size_t(B.material)], B.state,
+                                         kinematics(s, B.i, B.j), s.dt));
   }
 }
 

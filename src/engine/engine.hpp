@@ -44,6 +44,9 @@ struct Simulation {
   // Overlap limit of the divergence test, fraction of the smaller radius (overlap_limit() of
   // the deepest overlap at the ledger restart).
   double overlap_limit = kMaxOverlapGrowth;
+  // Scratch of the bond pass: the bond laws under the current stage (not a state: rebuilt at
+  // every step, not checkpointed).
+  std::vector<BondParams> bond_params_now;
 };
 
 // True if anything can make a ball spin: contact friction (ball-ball under the current stage,

@@ -29,7 +29,7 @@ static_assert(sizeof(EnergyLedger) == 13 * 8, "update visit(EnergyLedger) in che
 static_assert(sizeof(Row) == 248, "update visit(Row) in checkpoint.cpp");
 static_assert(sizeof(Wall) == 208, "update visit(Wall) in checkpoint.cpp");
 static_assert(sizeof(Scene) == 640, "update visit(Scene) in checkpoint.cpp");
-static_assert(sizeof(Simulation) == 968, "update visit(Simulation) in checkpoint.cpp");
+static_assert(sizeof(Simulation) == 992, "update visit(Simulation) in checkpoint.cpp");
 static_assert(sizeof(BreakRecord) == 64, "update visit(Simulation)'s breaks in checkpoint.cpp");
 static_assert(sizeof(RunProgress) == 408, "update visit(RunProgress) in checkpoint.cpp");
 static_assert(sizeof(StageResult) == 336, "update visit(StageResult) in checkpoint.cpp");
@@ -158,7 +158,8 @@ template <class A, class S> void visit_scene(A& a, S& s) {
   a(s.gravity); a(s.damping); a(s.density_scaling); a(s.dt); a(s.time); a(s.step);
   a(s.stage_friction); a(s.stage_intra_friction); a(s.suspend_breakage);
 }
-// Not stored: the Verlet grid's and pair finder's scratch arrays (rebuilt on use).
+// Not stored: the Verlet grid's and pair finder's scratch arrays and the bond pass's laws
+// (rebuilt on use).
 template <class A, class S> void visit_simulation(A& a, S& sim) {
   visit_scene(a, sim.scene);
   visit_ledger(a, sim.ledger);

@@ -294,18 +294,20 @@ inline BondResult bond_parallel_step(const BondParams& p, BondState& s, const Pa
 }
 
 // W bonds at once on the W lanes of the same kernel (L = Lane2: W = 2; L = Lane4 from an AVX
-// caller, core/lanes_avx.hpp: W = 4): p, s and out hold W entries, lane a of k is bond a's
-// kinematics. Bit for bit the results of W calls of bond_parallel_step
-// (tests/property/test_bond_parallel.cpp, LanesAreSingleSteps), and faster: each instruction
-// does the work of W bonds (54 against 82 ns per bond with two lanes, above).
-template <class L>
+// caller, core/lanes_avx.hpp: W = 4): p and s hold W entries, lane a of k is bond a's
+// kinematics; result(a, r) receives bond a's BondResult, in lane order. Bit for bit the
+// results of W calls of bond_parallel_step (tests/property/test_bond_parallel.cpp,
+// LanesAreSingleSteps), and faster: each instruction does the work of W bonds (54 against
+// 82 ns per bond with two lanes, above). A callback rather than an array of results: inlined,
+// the results go from the lanes to the balls without a round trip through memory.
+template <class L, class Result>
 inline void bond_parallel_steps(const BondParams* const* p, BondState* const* s,
-                                const PairLanes<L>& k, double dt, BondResult* out) {
+                                const PairLanes<L>& k, double dt, Result&& result) {
   bool intact = true;
   for (int a = 0; a < L::width; ++a) intact = intact && s[a]->intact;
   if (!intact) {  // not in the engine, which steps only intact bonds on lanes
     const PairSpill<L> one(k);
-    for (int a = 0; a < L::width; ++a) out[a] = bond_parallel_step(*p[a], *s[a], one[a], dt);
+    for (int a = 0; a < L::width; ++a) result(a, bond_parallel_step(*p[a], *s[a], one[a], dt));
     return;
   }
   BondLanes<L> b = bond_lanes<L>(p, s);
@@ -318,11 +320,12 @@ inline void bond_parallel_steps(const BondParams* const* p, BondState* const* s,
   for (int a = 0; a < L::width; ++a) fails = fails || bond_fails(*p[a], sigma.lane[a], tau.lane[a]);
   if (fails) {
     const BondStepSpill<L> lane(r);
-    for (int a = 0; a < L::width; ++a) out[a] = bond_outcome(*p[a], *s[a], lane[a]);
+    for (int a = 0; a < L::width; ++a) result(a, bond_outcome(*p[a], *s[a], lane[a]));
     return;
   }
   const Spill3<L> Fj(r.Fj), Ti(r.Ti), Tj(r.Tj);
-  for (int a = 0; a < L::width; ++a) out[a] = {-Fj[a], Fj[a], Ti[a], Tj[a], BreakMode::none, 0.0};
+  for (int a = 0; a < L::width; ++a)
+    result(a, BondResult{-Fj[a], Fj[a], Ti[a], Tj[a], BreakMode::none, 0.0});
 }
 
 }  // namespace crumble

@@ -547,13 +547,15 @@ void check_lanes_are_single_steps(Step&& step) {
 RC_GTEST_PROP(BondParallel, TwoLanesAreTwoSingleSteps, ()) {
   check_lanes_are_single_steps<2>([](const BondParams* const* p, BondState* const* s,
                                      const PairKinematics* k, double dt, BondResult* out) {
-    bond_parallel_steps<Lane2>(p, s, pair_lanes<Lane2>([&](int a) -> const PairKinematics& { return k[a]; }), dt, out);
+    bond_parallel_steps<Lane2>(p, s, pair_lanes<Lane2>([&](int a) -> const PairKinematics& { return k[a]; }), dt,
+                               [&](int a, const BondResult& r) { out[a] = r; });
   });
 }
 // The AVX kernel needs an AVX caller that inlines it (core/lanes_avx.hpp).
 [[CRUMBLE_AVX, gnu::flatten]] void bond_steps4(const BondParams* const* p, BondState* const* s,
                                                 const PairKinematics* k, double dt, BondResult* out) {
-  bond_parallel_steps<Lane4>(p, s, pair_lanes<Lane4>([&](int a) -> const PairKinematics& { return k[a]; }), dt, out);
+  bond_parallel_steps<Lane4>(p, s, pair_lanes<Lane4>([&](int a) -> const PairKinematics& { return k[a]; }), dt,
+                             [&](int a, const BondResult& r) { out[a] = r; });
 }
 RC_GTEST_PROP(BondParallel, FourLanesAreFourSingleSteps, ()) {
   // The engine runs four lanes exactly on CPUs with AVX (kernel_lanes); every x86-64 CPU
