@@ -22,7 +22,7 @@ LinearContactParams pair_params(const Scene& s, Index i, Index j) {
 }
 
 void refresh_pair_friction(Scene& s) {
-  for (Pair& p : s.pairs) p.mu = pair_params(s, p.i, p.j).mu;
+  for (Pair& p : s.pairs) p.law.mu = pair_params(s, p.i, p.j).mu;
 }
 
 namespace {
@@ -30,7 +30,7 @@ namespace {
 Pair new_pair(const Scene& s, Index i, Index j) {
   const LinearContactParams c = pair_params(s, i, j);
   const bool same = s.agglomerate[i] >= 0 && s.agglomerate[i] == s.agglomerate[j];
-  return Pair{i, j, c.Kn, c.Ks, c.mu, same, ContactState{}};
+  return Pair{i, j, c, same, ContactState{}};
 }
 
 WallPair new_wall_pair(const Scene& s, Index ball, int wall) {
@@ -98,9 +98,9 @@ double critical_time_step(const Scene& s) {
   // counted as contacts, so contacts that form during the stage are already covered.
   std::vector<double> kt(N, 0.0), kr(N, 0.0);
   for (const Pair& p : s.pairs) {
-    const double k = std::max(p.Kn, p.Ks);
+    const double k = std::max(p.law.Kn, p.law.Ks);
     kt[p.i] += k; kt[p.j] += k;
-    kr[p.i] += p.Ks * sq(s.r[p.i]); kr[p.j] += p.Ks * sq(s.r[p.j]);
+    kr[p.i] += p.law.Ks * sq(s.r[p.i]); kr[p.j] += p.law.Ks * sq(s.r[p.j]);
   }
   for (const WallPair& p : s.wall_pairs) {
     kt[p.ball] += std::max(p.Kn, p.Ks);
@@ -151,48 +151,54 @@ PairLanes<L> scene_lanes(const Scene& s, const Index* i, const Index* j) {
 // every call. Inlining is value-neutral (-ffp-contract=off). Splitting a loop into a compute
 // pass storing per-pair forces and an in-order scatter pass measured 2-3% slower than these
 // fused loops (validation/bench/README.md).
-inline void apply_contact(Scene& s, EnergyLedger& E, const Pair& p, const PairForces& F) {
-  s.f[p.i] += F.Fi; s.f[p.j] += F.Fj;
-  s.t[p.i] += F.Ti; s.t[p.j] += F.Tj;
-  E.friction += F.slip;
-}
-
 // Overlapping pairs are stepped W at a time (contact_linear_steps, W lanes) and applied in
 // pair order, so every sum is that of a one-at-a-time loop, bit for bit. A pair that stopped
 // overlapping releases its shear spring at once; that touches only its own state and the
-// released-energy sum, which keeps its pair order too.
+// released-energy sum, which keeps its pair order too. Arrays and sums through locals: through
+// the Scene and the ledger, g++ reloads them at every pair.
 template <class L>
 void contact_pass(Scene& s, EnergyLedger& E) {
   constexpr int W = L::width;
+  const Vec3* const x = s.x.data();
+  const double* const r = s.r.data();
+  Vec3* const f = s.f.data();
+  Vec3* const t = s.t.data();
+  double friction = E.friction, released = E.contact_released;
+  auto apply = [&](const Pair& p, const PairForces& F) {
+    f[p.i] += F.Fi; f[p.j] += F.Fj;
+    t[p.i] += F.Ti; t[p.j] += F.Tj;
+    friction += F.slip;
+  };
   Pair* waiting[W];  // overlapping pairs not yet stepped, in pair order
   int n = 0;
   for (Pair& p : s.pairs) {
-    const double R = s.r[p.i] + s.r[p.j];
-    if ((s.x[p.j] - s.x[p.i]).squaredNorm() < R * R) {
+    const double R = r[p.i] + r[p.j];
+    if ((x[p.j] - x[p.i]).squaredNorm() < R * R) {
       waiting[n++] = &p;
       if (n < W) continue;
-      LinearContactParams q[W];
+      const LinearContactParams* q[W];
       ContactState* state[W];
       Index i[W], j[W];
       for (int a = 0; a < W; ++a) {
-        q[a] = {waiting[a]->Kn, waiting[a]->Ks, waiting[a]->mu};
+        q[a] = &waiting[a]->law;
         state[a] = &waiting[a]->state;
         i[a] = waiting[a]->i;
         j[a] = waiting[a]->j;
       }
-      PairForces F[W];
-      contact_linear_steps<L>(q, state, scene_lanes<L>(s, i, j), s.dt, F);
-      for (int a = 0; a < W; ++a) apply_contact(s, E, *waiting[a], F[a]);
+      contact_linear_steps<L>(q, state, scene_lanes<L>(s, i, j), s.dt,
+                              [&](int a, const PairForces& F) { apply(*waiting[a], F); });
       n = 0;
     } else if (p.state.active) {
-      E.contact_released += 0.5 * p.state.Fs.squaredNorm() / p.Ks;
+      released += 0.5 * p.state.Fs.squaredNorm() / p.law.Ks;
       p.state = ContactState{};
     }
   }
   for (int a = 0; a < n; ++a) {  // the last few, one at a time
     Pair& q = *waiting[a];
-    apply_contact(s, E, q, contact_linear_step({q.Kn, q.Ks, q.mu}, q.state, kinematics(s, q.i, q.j), s.dt));
+    apply(q, contact_linear_step(q.law, q.state, kinematics(s, q.i, q.j), s.dt));
   }
+  E.friction = friction;
+  E.contact_released = released;
 }
 
 // Out of line (and so not flattened into bond_pass): breaks are rare.
@@ -320,7 +326,7 @@ void refresh_stored_energy(Simulation& sim) {
   const Scene& s = sim.scene;
   double strain = 0.0, bond = 0.0;
   for (const Pair& p : s.pairs)
-    if (p.state.active) strain += contact_energy({p.Kn, p.Ks, p.mu}, p.state);
+    if (p.state.active) strain += contact_energy(p.law, p.state);
   for (const WallPair& p : s.wall_pairs)
     if (p.state.active) strain += contact_energy({p.Kn, p.Ks, p.mu}, p.state);
   for (const Bond& b : s.bonds) bond += bond_energy(s.bond_params[std::size_t(b.material)], b.state);
@@ -394,7 +400,7 @@ void check_contacts(const Scene& s, double limit, bool pairs_too) {
   if (!pairs_too) return;
   for (const Pair& p : s.pairs) {
     if (!p.state.active) continue;
-    const double Un = p.state.Fn / p.Kn, r_small = std::min(s.r[p.i], s.r[p.j]);
+    const double Un = p.state.Fn / p.law.Kn, r_small = std::min(s.r[p.i], s.r[p.j]);
     if (overlap_too_deep(Un, r_small, limit))
       diverged(s, DivergenceCause::overlap, p.i,
                "overlaps ball " + std::to_string(p.j) + " by " + num(Un / r_small) +
@@ -411,7 +417,7 @@ double deepest_overlap(const Scene& s) {
     deepest = std::max(deepest, (r - (s.x[p.ball] - W.point).dot(W.normal)) / r);
   }
   for (const Pair& p : s.pairs)
-    if (p.state.active) deepest = std::max(deepest, p.state.Fn / p.Kn / std::min(s.r[p.i], s.r[p.j]));
+    if (p.state.active) deepest = std::max(deepest, p.state.Fn / p.law.Kn / std::min(s.r[p.i], s.r[p.j]));
   return deepest;
 }
 

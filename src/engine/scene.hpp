@@ -16,9 +16,8 @@ enum FixedBits : std::uint8_t { kFixTranslation = 1, kFixRotation = 2 };
 
 // A candidate pair of the Verlet list (gap < skin at the last rebuild) and its contact state.
 struct Pair {
-  Index i, j;          // i < j
-  double Kn, Ks;       // N/m, in series
-  double mu;           // friction of this pair under the current stage
+  Index i, j;                // i < j
+  LinearContactParams law;   // Kn, Ks (N/m, in series) and the friction under the current stage
   bool same_agglomerate;
   ContactState state;
 };

@@ -120,7 +120,7 @@ struct Reader {
 // One field list per struct, shared by Writer (S const) and Reader (S mutable).
 template <class A, class S> void visit_contact(A& a, S& c) { a(c.Fs); a(c.n); a(c.Fn); a(c.active); }
 template <class A, class S> void visit_pair(A& a, S& p) {
-  a(p.i); a(p.j); a(p.Kn); a(p.Ks); a(p.mu); a(p.same_agglomerate); visit_contact(a, p.state);
+  a(p.i); a(p.j); a(p.law.Kn); a(p.law.Ks); a(p.law.mu); a(p.same_agglomerate); visit_contact(a, p.state);
 }
 template <class A, class S> void visit_wall_pair(A& a, S& p) {
   a(p.ball); a(p.wall); a(p.Kn); a(p.Ks); a(p.mu); visit_contact(a, p.state);

@@ -116,9 +116,9 @@ inline void store(const ContactLanes<double>& c, ContactState& s) {
 }
 // W contacts, one per lane (any lane type L, W = L::width).
 template <class L>
-inline ContactLanes<L> contact_lanes(const LinearContactParams* p, ContactState* const* s) {
-  return {gather<L>([&](int a) { return p[a].Kn; }), gather<L>([&](int a) { return p[a].Ks; }),
-          gather<L>([&](int a) { return p[a].mu; }),
+inline ContactLanes<L> contact_lanes(const LinearContactParams* const* p, ContactState* const* s) {
+  return {gather<L>([&](int a) { return p[a]->Kn; }), gather<L>([&](int a) { return p[a]->Ks; }),
+          gather<L>([&](int a) { return p[a]->mu; }),
           gather3<L>([&](int a) -> const Vec3& { return s[a]->Fs; }),
           gather3<L>([&](int a) -> const Vec3& { return s[a]->n; }),
           gather<L>([&](int a) { return s[a]->Fn; }),
@@ -192,18 +192,19 @@ inline PairForces contact_linear_step(const LinearContactParams& p, ContactState
 }
 
 // W overlapping pairs at once on the W lanes (L = Lane2: W = 2; L = Lane4 from an AVX caller,
-// core/lanes_avx.hpp: W = 4); p, s and out hold W entries, lane a of k is pair a's kinematics.
-// Bit for bit W contact_linear_step calls (tests/property/test_contact_linear.cpp,
-// LanesAreSingleSteps).
-template <class L>
-inline void contact_linear_steps(const LinearContactParams* p, ContactState* const* s,
-                                 const PairLanes<L>& k, double dt, PairForces* out) {
+// core/lanes_avx.hpp: W = 4); p and s hold W entries, lane a of k is pair a's kinematics;
+// result(a, F) receives pair a's PairForces, in lane order (a callback, as
+// bond_parallel_steps). Bit for bit W contact_linear_step calls
+// (tests/property/test_contact_linear.cpp, LanesAreSingleSteps).
+template <class L, class Result>
+inline void contact_linear_steps(const LinearContactParams* const* p, ContactState* const* s,
+                                 const PairLanes<L>& k, double dt, Result&& result) {
   ContactLanes<L> c = contact_lanes<L>(p, s);
   const ContactLanesStep<L> r = contact_lanes_step(c, k, dt);
   store(c, s);
   const Spill3<L> Fj(r.Fj), Ti(r.Ti), Tj(r.Tj);
   const Spill<L> slip(r.slip);
-  for (int a = 0; a < L::width; ++a) out[a] = {-Fj[a], Fj[a], Ti[a], Tj[a], slip.lane[a]};
+  for (int a = 0; a < L::width; ++a) result(a, PairForces{-Fj[a], Fj[a], Ti[a], Tj[a], slip.lane[a]});
 }
 
 struct WallForce {

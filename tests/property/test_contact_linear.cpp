@@ -206,13 +206,13 @@ template <int W, class Step>
 void check_lanes_are_single_steps(Step&& step) {
   PairCase c[W];
   ContactState single[W];
-  LinearContactParams p[W];
+  const LinearContactParams* p[W];
   ContactState* s[W];
   PairKinematics k[W];
   for (int a = 0; a < W; ++a) {
     c[a] = *pair_case();
     single[a] = c[a].s;
-    p[a] = c[a].p;
+    p[a] = &c[a].p;
     s[a] = &c[a].s;
   }
   const int steps = *rc::gen::inRange(1, 50);
@@ -235,15 +235,17 @@ void check_lanes_are_single_steps(Step&& step) {
   RC_CLASSIFY(slipped, "a lane slipped");
 }
 RC_GTEST_PROP(ContactLinear, TwoLanesAreTwoSingleSteps, ()) {
-  check_lanes_are_single_steps<2>([](const LinearContactParams* p, ContactState* const* s,
+  check_lanes_are_single_steps<2>([](const LinearContactParams* const* p, ContactState* const* s,
                                      const PairKinematics* k, PairForces* out) {
-    contact_linear_steps<Lane2>(p, s, pair_lanes<Lane2>([&](int a) -> const PairKinematics& { return k[a]; }), kDt, out);
+    contact_linear_steps<Lane2>(p, s, pair_lanes<Lane2>([&](int a) -> const PairKinematics& { return k[a]; }), kDt,
+                                [&](int a, const PairForces& F) { out[a] = F; });
   });
 }
 // The AVX kernel needs an AVX caller that inlines it (core/lanes_avx.hpp).
-[[CRUMBLE_AVX, gnu::flatten]] void contact_steps4(const LinearContactParams* p, ContactState* const* s,
+[[CRUMBLE_AVX, gnu::flatten]] void contact_steps4(const LinearContactParams* const* p, ContactState* const* s,
                                                    const PairKinematics* k, PairForces* out) {
-  contact_linear_steps<Lane4>(p, s, pair_lanes<Lane4>([&](int a) -> const PairKinematics& { return k[a]; }), kDt, out);
+  contact_linear_steps<Lane4>(p, s, pair_lanes<Lane4>([&](int a) -> const PairKinematics& { return k[a]; }), kDt,
+                              [&](int a, const PairForces& F) { out[a] = F; });
 }
 RC_GTEST_PROP(ContactLinear, FourLanesAreFourSingleSteps, ()) {
   // The engine runs four lanes exactly on CPUs with AVX (kernel_lanes); every x86-64 CPU
