@@ -39,6 +39,10 @@ inline Lane2 operator/(Lane2 a, Lane2 b) { return Lane2(_mm_div_pd(a.v, b.v)); }
 inline Lane2 operator-(Lane2 a) { return Lane2(_mm_xor_pd(a.v, _mm_set1_pd(-0.0))); }  // exact
 inline Lane2 sqrt(Lane2 a) { return Lane2(_mm_sqrt_pd(a.v)); }
 inline Lane2 abs(Lane2 a) { return Lane2(_mm_andnot_pd(_mm_set1_pd(-0.0), a.v)); }  // exact
+inline Lane2 copysign(Lane2 mag, Lane2 sgn) {  // exact: |mag| with the sign bit of sgn
+  const __m128d S = _mm_set1_pd(-0.0);
+  return Lane2(_mm_or_pd(_mm_andnot_pd(S, mag.v), _mm_and_pd(S, sgn.v)));
+}
 
 // A per-lane condition: all ones where true.
 struct Mask2 {
@@ -153,11 +157,36 @@ inline void store_rows(double* const* row, const L* v) {
     for (int a = 0; a < L::width; ++a) row[a][k] = s.lane[a];
   }
 }
+// W consecutive Vec3 (3 W doubles in a row, as in a std::vector<Vec3>) to and from lanes, lane
+// k being p[k]. Generic form, and a transpose of three loads for Lane2 (Lane4:
+// core/lanes_avx.hpp).
+template <class L>
+inline void load_vec3s(const Vec3* p, V3<L>& out) {
+  out = gather3<L>([&](int k) -> const Vec3& { return p[k]; });
+}
+inline void load_vec3s(const Vec3* p, V3<Lane2>& out) {  // x0 y0 | z0 x1 | y1 z1
+  const double* d = p->data();
+  const __m128d m1 = _mm_loadu_pd(d), m2 = _mm_loadu_pd(d + 2), m3 = _mm_loadu_pd(d + 4);
+  out = {Lane2(_mm_shuffle_pd(m1, m2, 0b10)), Lane2(_mm_shuffle_pd(m1, m3, 0b01)),
+         Lane2(_mm_shuffle_pd(m2, m3, 0b10))};
+}
+inline void store_vec3s(Vec3* p, const V3<Lane2>& a) {
+  double* d = p->data();
+  _mm_storeu_pd(d, _mm_unpacklo_pd(a.x.v, a.y.v));
+  _mm_storeu_pd(d + 2, _mm_shuffle_pd(a.z.v, a.x.v, 0b10));
+  _mm_storeu_pd(d + 4, _mm_unpackhi_pd(a.y.v, a.z.v));
+}
 template <class L>
 struct Spill3 {
   Spill<L> x, y, z;
   explicit Spill3(const V3<L>& a) : x(a.x), y(a.y), z(a.z) {}
   Vec3 operator[](int k) const { return {x.lane[k], y.lane[k], z.lane[k]}; }
 };
+
+template <class L>
+inline void store_vec3s(Vec3* p, const V3<L>& a) {
+  const Spill3<L> s(a);
+  for (int k = 0; k < L::width; ++k) p[k] = s[k];
+}
 
 }  // namespace crumble

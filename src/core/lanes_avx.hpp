@@ -41,6 +41,11 @@ struct Lane4 {
   return Lane4(_mm256_andnot_pd(_mm256_set1_pd(-0.0), a.v));
 }
 
+[[CRUMBLE_AVX]] inline Lane4 copysign(Lane4 mag, Lane4 sgn) {  // exact: |mag| with the sign bit of sgn
+  const __m256d S = _mm256_set1_pd(-0.0);
+  return Lane4(_mm256_or_pd(_mm256_andnot_pd(S, mag.v), _mm256_and_pd(S, sgn.v)));
+}
+
 // A per-lane condition: all ones where true.
 struct Mask4 {
   __m256d m;
@@ -101,6 +106,27 @@ template <int N>
   const __m256d b = _mm256_unpackhi_pd(v[0].v, v[1].v);  // rows 1 and 3
   _mm_storeu_pd(row[0], _mm256_castpd256_pd128(a)); _mm_storeu_pd(row[2], _mm256_extractf128_pd(a, 1));
   _mm_storeu_pd(row[1], _mm256_castpd256_pd128(b)); _mm_storeu_pd(row[3], _mm256_extractf128_pd(b, 1));
+}
+
+// Four consecutive Vec3 (core/lanes.hpp, load_vec3s): three loads and five shuffles.
+[[CRUMBLE_AVX]] inline void load_vec3s(const Vec3* p, V3<Lane4>& out) {
+  const double* d = p->data();
+  const __m256d m1 = _mm256_loadu_pd(d), m2 = _mm256_loadu_pd(d + 4), m3 = _mm256_loadu_pd(d + 8);
+  // m1 = x0 y0 z0 x1, m2 = y1 z1 x2 y2, m3 = z2 x3 y3 z3
+  const __m256d a = _mm256_blend_pd(m1, m2, 0b1100);         // x0 y0 x2 y2
+  const __m256d b = _mm256_permute2f128_pd(m1, m3, 0x21);    // z0 x1 z2 x3
+  const __m256d c = _mm256_blend_pd(m2, m3, 0b1100);         // y1 z1 y3 z3
+  out = {Lane4(_mm256_shuffle_pd(a, b, 0b1010)), Lane4(_mm256_shuffle_pd(a, c, 0b0101)),
+         Lane4(_mm256_shuffle_pd(b, c, 0b1010))};
+}
+[[CRUMBLE_AVX]] inline void store_vec3s(Vec3* p, const V3<Lane4>& v) {
+  double* d = p->data();
+  const __m256d a = _mm256_shuffle_pd(v.x.v, v.y.v, 0b0000);  // x0 y0 x2 y2
+  const __m256d b = _mm256_shuffle_pd(v.z.v, v.x.v, 0b1010);  // z0 x1 z2 x3
+  const __m256d c = _mm256_shuffle_pd(v.y.v, v.z.v, 0b1111);  // y1 z1 y3 z3
+  _mm256_storeu_pd(d, _mm256_permute2f128_pd(a, b, 0x20));
+  _mm256_storeu_pd(d + 4, _mm256_permute2f128_pd(c, a, 0x30));
+  _mm256_storeu_pd(d + 8, _mm256_permute2f128_pd(b, c, 0x31));
 }
 
 // Whether this CPU runs the four-lane kernels (and its OS saves the AVX registers).

@@ -2,6 +2,7 @@
 
 #include "core/lanes_avx.hpp"
 #include "physics/damping_local.hpp"
+#include "physics/leapfrog.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -423,6 +424,124 @@ double deepest_overlap(const Scene& s) {
 
 }  // namespace
 
+namespace {
+
+// The balls' sums of one step (advance), J: kinetic energy, boundary, damping and body work.
+struct BallSums {
+  double kinetic, boundary, damping, body;
+};
+
+// One ball of advance, alone: a free ball through integrate_free, a held one (kFix bits) with
+// its given velocity, the agent holding it doing the work the pair forces do not get back
+// (SPEC 7). Its terms join the sums in the order translation, rotation.
+void integrate_one(Scene& s, std::size_t a, BallSums& sum, bool book, bool rotation, bool weightless) {
+  const double dt = s.dt;
+  const Vec3 weight = weightless ? Vec3::Zero() : Vec3(s.gravity / s.inv_m[a] / s.density_scaling);
+  FreeBall<double> b{V3<double>(s.v[a]), V3<double>(s.w[a]), V3<double>(s.f_book[a]),
+                     V3<double>(s.m_book[a]), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  integrate_free(b, V3<double>(s.f[a]), V3<double>(s.t[a]), V3<double>(s.f_applied[a] + weight),
+                 V3<double>(s.m_applied[a]), s.inv_m[a], s.inv_I[a], s.damping, dt, rotation);
+  if (s.fixed[a] & kFixTranslation) {
+    sum.boundary -= 0.5 * (s.f_book[a] + s.f[a]).dot(dt * s.v[a]);
+    s.f_book[a] = s.f[a];
+    sum.kinetic += 0.5 * s.v[a].squaredNorm() / s.inv_m[a];
+  } else {
+    if (book) {
+      sum.damping -= b.damping_t;
+      s.f_book[a] = b.f_book.vec();
+    }
+    sum.body += b.body_t;
+    sum.kinetic += b.kinetic_t;
+    s.v[a] = b.v.vec();
+  }
+  if (rotation) {
+    if (s.fixed[a] & kFixRotation) {
+      sum.boundary -= 0.5 * (s.m_book[a] + s.t[a]).dot(dt * s.w[a]);
+      s.m_book[a] = s.t[a];
+      sum.kinetic += 0.5 * s.w[a].squaredNorm() / s.inv_I[a];
+    } else {
+      if (book) {
+        sum.damping -= b.damping_r;
+        s.m_book[a] = b.m_book.vec();
+      }
+      sum.body += b.body_r;
+      sum.kinetic += b.kinetic_r;
+      s.w[a] = b.w.vec();
+    }
+  }
+  s.x[a] += dt * s.v[a];
+}
+
+// Every ball of advance: W consecutive free balls at a time on lanes, a held ball (or the last
+// few) alone; the terms join the sums ball by ball in ball order, so every sum is that of a
+// one-at-a-time loop, bit for bit. Returns the first ball that moved more than its radius
+// (the caller stops the run; the balls after it in its group of W have moved too), else N.
+template <class L>
+std::size_t integrate_balls(Scene& s, BallSums& sum, bool book, bool rotation, bool weightless) {
+  constexpr int W = L::width;
+  const std::size_t N = s.size();
+  const double dt = s.dt;
+  for (std::size_t a0 = 0; a0 < N;) {
+    bool free = a0 + W <= N;
+    for (int k = 0; free && k < W; ++k) free = s.fixed[a0 + std::size_t(k)] == 0;
+    if (!free) {
+      integrate_one(s, a0, sum, book, rotation, weightless);
+      if (moved_too_far(s.v[a0], dt, s.r[a0])) return a0;
+      ++a0;
+      continue;
+    }
+    auto of3 = [&](const std::vector<Vec3>& u) {
+      V3<L> out;
+      load_vec3s(u.data() + a0, out);
+      return out;
+    };
+    auto of = [&](const std::vector<double>& u) { return gather<L>([&](int k) { return u[a0 + std::size_t(k)]; }); };
+    const L inv_m = of(s.inv_m);
+    V3<L> f_body = of3(s.f_applied);
+    if (!weightless) {
+      const V3<L> g(L(s.gravity.x()), L(s.gravity.y()), L(s.gravity.z()));
+      f_body = f_body + (g / inv_m) / L(s.density_scaling);
+    } else {
+      f_body = f_body + V3<L>(L(0.0), L(0.0), L(0.0));
+    }
+    FreeBall<L> b{of3(s.v), of3(s.w), of3(s.f_book), of3(s.m_book), L(0.0), L(0.0), L(0.0), L(0.0), L(0.0), L(0.0)};
+    integrate_free(b, of3(s.f), of3(s.t), f_body, of3(s.m_applied), inv_m, of(s.inv_I), s.damping, dt, rotation);
+    store_vec3s(s.x.data() + a0, of3(s.x) + L(dt) * b.v);
+    store_vec3s(s.v.data() + a0, b.v);
+    if (book) store_vec3s(s.f_book.data() + a0, b.f_book);
+    if (rotation) {
+      store_vec3s(s.w.data() + a0, b.w);
+      if (book) store_vec3s(s.m_book.data() + a0, b.m_book);
+    }
+    const Spill<L> damping_t(b.damping_t), body_t(b.body_t), kinetic_t(b.kinetic_t);
+    const Spill<L> damping_r(b.damping_r), body_r(b.body_r), kinetic_r(b.kinetic_r);
+    for (int k = 0; k < W; ++k) {
+      if (book) sum.damping -= damping_t.lane[k];
+      sum.body += body_t.lane[k];
+      sum.kinetic += kinetic_t.lane[k];
+      if (rotation) {
+        if (book) sum.damping -= damping_r.lane[k];
+        sum.body += body_r.lane[k];
+        sum.kinetic += kinetic_r.lane[k];
+      }
+    }
+    for (int k = 0; k < W; ++k)
+      if (moved_too_far(s.v[a0 + std::size_t(k)], dt, s.r[a0 + std::size_t(k)])) return a0 + std::size_t(k);
+    a0 += W;
+  }
+  return N;
+}
+
+[[gnu::flatten]] std::size_t integrate_balls2(Scene& s, BallSums& sum, bool book, bool rotation, bool weightless) {
+  return integrate_balls<Lane2>(s, sum, book, rotation, weightless);
+}
+[[CRUMBLE_AVX, gnu::flatten]] std::size_t integrate_balls4(Scene& s, BallSums& sum, bool book, bool rotation,
+                                                          bool weightless) {
+  return integrate_balls<Lane4>(s, sum, book, rotation, weightless);
+}
+
+}  // namespace
+
 void advance(Simulation& sim) {
   Scene& s = sim.scene;
   EnergyLedger& E = sim.ledger;
@@ -436,57 +555,20 @@ void advance(Simulation& sim) {
   check_contacts(s, sim.overlap_limit, s.step % kOverlapStride == 0);
   // Without gravity the weight is exactly +0 (0 / m): the six divisions per ball are skipped.
   const bool weightless = std::memcmp(s.gravity.data(), Vec3::Zero().eval().data(), sizeof(Vec3)) == 0;
-  double kinetic = 0.0;
-  for (std::size_t a = 0; a < N; ++a) {
-    const Vec3 weight = weightless ? Vec3::Zero() : Vec3(s.gravity / s.inv_m[a] / s.density_scaling);
-    const Vec3 F_body = s.f_applied[a] + weight;
-    const Vec3 dx = dt * s.v[a];  // displacement over [n-1, n]
-    if (s.fixed[a] & kFixTranslation) {
-      // The agent holding the ball does the work the pair forces do not get back (SPEC 7).
-      E.boundary -= 0.5 * (s.f_book[a] + s.f[a]).dot(dx);
-      s.f_book[a] = s.f[a];
-      kinetic += 0.5 * s.v[a].squaredNorm() / s.inv_m[a];
-    } else {
-      const Vec3 F = s.f[a] + F_body;
-      const Vec3 Fd = local_damping(s.damping, F, s.v[a]);
-      if (E.on) {
-        E.damping -= 0.5 * (s.f_book[a] + Fd).dot(dx);
-        s.f_book[a] = Fd;
-      }
-      E.body += F_body.dot(dx);
-      const Vec3 v_new = s.v[a] + dt * s.inv_m[a] * (F + Fd);
-      kinetic += 0.5 * s.v[a].dot(v_new) / s.inv_m[a];
-      s.v[a] = v_new;
-    }
-    // Without a spin source every torque is rounding only and w stays zero (can_spin).
-    if (sim.rotation) {
-      const Vec3 dtheta = dt * s.w[a];
-      if (s.fixed[a] & kFixRotation) {
-        E.boundary -= 0.5 * (s.m_book[a] + s.t[a]).dot(dtheta);
-        s.m_book[a] = s.t[a];
-        kinetic += 0.5 * s.w[a].squaredNorm() / s.inv_I[a];
-      } else {
-        const Vec3 M = s.t[a] + s.m_applied[a];
-        const Vec3 Md = local_damping(s.damping, M, s.w[a]);
-        if (E.on) {
-          E.damping -= 0.5 * (s.m_book[a] + Md).dot(dtheta);
-          s.m_book[a] = Md;
-        }
-        E.body += s.m_applied[a].dot(dtheta);
-        const Vec3 w_new = s.w[a] + dt * s.inv_I[a] * (M + Md);
-        kinetic += 0.5 * s.w[a].dot(w_new) / s.inv_I[a];
-        s.w[a] = w_new;
-      }
-    }
-    s.x[a] += dt * s.v[a];
-    // A ball that moves more than its radius in one step has left the regime the contact
-    // detection and the time step assume: the run is unstable (or the scene is wrong).
-    if (moved_too_far(s.v[a], dt, s.r[a])) {
-      if (!finite(s.v[a]) || !finite(s.w[a]))
-        diverged(s, DivergenceCause::non_finite, Index(a), "has a non-finite velocity", kLowerDt);
-      diverged(s, DivergenceCause::moved_too_far, Index(a),
-               "moved " + num(dt * s.v[a].norm() / s.r[a]) + " of its radius in one step", kLowerDt);
-    }
+  BallSums sum{0.0, E.boundary, E.damping, E.body};
+  const std::size_t far = lanes_in_use == 4 ? integrate_balls4(s, sum, E.on, sim.rotation, weightless)
+                                            : integrate_balls2(s, sum, E.on, sim.rotation, weightless);
+  const double kinetic = sum.kinetic;
+  E.boundary = sum.boundary;
+  E.damping = sum.damping;
+  E.body = sum.body;
+  // A ball that moves more than its radius in one step has left the regime the contact
+  // detection and the time step assume: the run is unstable (or the scene is wrong).
+  if (far < N) {
+    if (!finite(s.v[far]) || !finite(s.w[far]))
+      diverged(s, DivergenceCause::non_finite, Index(far), "has a non-finite velocity", kLowerDt);
+    diverged(s, DivergenceCause::moved_too_far, Index(far),
+             "moved " + num(dt * s.v[far].norm() / s.r[far]) + " of its radius in one step", kLowerDt);
   }
   for (Wall& W : s.walls) {
     E.boundary += 0.5 * (W.force_prev + W.force).dot(dt * W.velocity_prev);

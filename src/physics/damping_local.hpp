@@ -5,23 +5,26 @@
 #pragma once
 #include <cmath>
 
-#include "core/vec.hpp"
+#include "core/lanes.hpp"
 
 namespace crumble {
 
 // F: the unbalanced force (or moment) on a ball; v: its velocity (or spin) at n-1/2;
-// alpha in [0, 1). Returns the damping force (or moment).
-inline Vec3 local_damping(double alpha, const Vec3& F, const Vec3& v) {
+// alpha in [0, 1). Returns the damping force (or moment). Over lanes (core/lanes.hpp) as the
+// pair kernels: T = double for one ball, Lane2 or Lane4 for consecutive balls.
+template <class T>
+inline V3<T> local_damping(T alpha, const V3<T>& F, const V3<T>& v) {
   // Written without branches: the sign of a velocity component is a coin toss for the branch
   // predictor, and six mispredictions per ball cost more than the rest of the update.
   // -copysign(alpha |F_k|, v_k) is the value of the formula for v_k != 0; v_k = 0 (or NaN)
   // gives 0.
-  Vec3 d;
-  for (int k = 0; k < 3; ++k) {
-    const double opposed = -std::copysign(alpha * std::abs(F[k]), v[k]);
-    d[k] = std::abs(v[k]) > 0.0 ? opposed : 0.0;
-  }
-  return d;
+  using std::abs;
+  using std::copysign;
+  auto one = [&](T F_k, T v_k) { return select(abs(v_k) > T(0.0), -copysign(alpha * abs(F_k), v_k), T(0.0)); };
+  return {one(F.x, v.x), one(F.y, v.y), one(F.z, v.z)};
+}
+inline Vec3 local_damping(double alpha, const Vec3& F, const Vec3& v) {
+  return local_damping(alpha, V3<double>(F), V3<double>(v)).vec();
 }
 
 }  // namespace crumble
