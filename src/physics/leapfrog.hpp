@@ -24,6 +24,22 @@ struct FreeBall {
   T damping_t, body_t, kinetic_t, damping_r, body_r, kinetic_r;
 };
 
+// One degree of freedom, translation or rotation: u the velocity (or spin) in at n-1/2 and out
+// at n+1/2, book the damping force (moment) of the last step and out this step's, G the load
+// before damping (pair, wall and applied), applied its applied part, inv the inverse inertia.
+template <class T>
+inline void leapfrog_dof(V3<T>& u, V3<T>& book, T& damping, T& body, T& kinetic, const V3<T>& G,
+                         const V3<T>& applied, T inv, double alpha, double dt) {
+  const V3<T> du = T(dt) * u;  // displacement (rotation) over [n-1, n]
+  const V3<T> Gd = local_damping(T(alpha), G, u);
+  damping = T(0.5) * dot(book + Gd, du);
+  book = Gd;
+  body = dot(applied, du);
+  const V3<T> u_new = u + (T(dt) * inv) * (G + Gd);
+  kinetic = T(0.5) * dot(u, u_new) / inv;
+  u = u_new;
+}
+
 // f, t: pair and wall force and moment; f_body: applied force plus weight; m_applied: applied
 // moment; inv_m, inv_I: of the integrated (density-scaled) inertia; rotation: false when
 // nothing can make the ball spin (w, m_book and the r terms are then left alone).
@@ -31,25 +47,9 @@ template <class T>
 inline void integrate_free(FreeBall<T>& b, const V3<T>& f, const V3<T>& t, const V3<T>& f_body,
                            const V3<T>& m_applied, T inv_m, T inv_I, double alpha, double dt,
                            bool rotation) {
-  const V3<T> dx = T(dt) * b.v;  // displacement over [n-1, n]
-  const V3<T> F = f + f_body;
-  const V3<T> Fd = local_damping(T(alpha), F, b.v);
-  b.damping_t = T(0.5) * dot(b.f_book + Fd, dx);
-  b.f_book = Fd;
-  b.body_t = dot(f_body, dx);
-  const V3<T> v_new = b.v + (T(dt) * inv_m) * (F + Fd);
-  b.kinetic_t = T(0.5) * dot(b.v, v_new) / inv_m;
-  b.v = v_new;
-  if (!rotation) return;
-  const V3<T> dtheta = T(dt) * b.w;
-  const V3<T> M = t + m_applied;
-  const V3<T> Md = local_damping(T(alpha), M, b.w);
-  b.damping_r = T(0.5) * dot(b.m_book + Md, dtheta);
-  b.m_book = Md;
-  b.body_r = dot(m_applied, dtheta);
-  const V3<T> w_new = b.w + (T(dt) * inv_I) * (M + Md);
-  b.kinetic_r = T(0.5) * dot(b.w, w_new) / inv_I;
-  b.w = w_new;
+  leapfrog_dof(b.v, b.f_book, b.damping_t, b.body_t, b.kinetic_t, f + f_body, f_body, inv_m, alpha, dt);
+  if (rotation)
+    leapfrog_dof(b.w, b.m_book, b.damping_r, b.body_r, b.kinetic_r, t + m_applied, m_applied, inv_I, alpha, dt);
 }
 
 }  // namespace crumble
