@@ -144,9 +144,10 @@ PairLanes<L> scene_lanes(const Scene& s, const Index* i, const Index* j) {
   return {of3(s.x, i), of3(s.x, j), of3(s.v, i), of3(s.v, j), of3(s.w, i), of3(s.w, j), of(i), of(j)};
 }
 
-// The passes below are written once over the lane type L and instantiated twice: with Lane2
-// in functions for any x86-64 CPU and with Lane4 in functions with the "avx" target
-// (core/lanes_avx.hpp); compute_forces calls one pair or the other (kernel_lanes).
+// The passes below are written once over the lane type L and instantiated three times: with
+// Lane2 in functions for any x86-64 CPU, with Lane4 in functions with the "avx" target and in
+// functions with the AVX-512VL target (core/lanes_avx.hpp); compute_forces calls one set
+// (kernels).
 // flatten: the kernels and their helpers inline into the loops (and so become AVX code in the
 // AVX pair); out of line, g++ -O2 passes the kinematics and the results through memory at
 // every call. Inlining is value-neutral (-ffp-contract=off). Splitting a loop into a compute
@@ -269,8 +270,10 @@ void bond_pass(Simulation& sim) {
 [[gnu::flatten]] void bond_pass2(Simulation& sim) { bond_pass<Lane2>(sim); }
 [[CRUMBLE_AVX, gnu::flatten]] void contact_pass4(Scene& s, EnergyLedger& E) { contact_pass<Lane4>(s, E); }
 [[CRUMBLE_AVX, gnu::flatten]] void bond_pass4(Simulation& sim) { bond_pass<Lane4>(sim); }
+[[CRUMBLE_AVX512, gnu::flatten]] void contact_pass4x(Scene& s, EnergyLedger& E) { contact_pass<Lane4>(s, E); }
+[[CRUMBLE_AVX512, gnu::flatten]] void bond_pass4x(Simulation& sim) { bond_pass<Lane4>(sim); }
 
-int lanes_in_use = cpu_has_avx() ? 4 : 2;
+Kernels kernels_in_use = cpu_has_avx512vl() ? Kernels::avx512 : cpu_has_avx() ? Kernels::avx : Kernels::sse2;
 
 [[gnu::flatten]] void wall_pass(Scene& s, EnergyLedger& E) {
   for (Wall& W : s.walls) { W.force.setZero(); W.contacts = 0; }
@@ -296,14 +299,20 @@ int lanes_in_use = cpu_has_avx() ? 4 : 2;
 
 }  // namespace
 
-int kernel_lanes() { return lanes_in_use; }
+Kernels kernels() { return kernels_in_use; }
 
-void set_kernel_lanes(int lanes) {
-  if (lanes != 2 && lanes != 4)
-    throw std::invalid_argument("kernel lanes: " + std::to_string(lanes) + " (allowed: 2 or 4)");
-  if (lanes == 4 && !cpu_has_avx())
-    throw std::invalid_argument("kernel lanes: 4 needs AVX, which this CPU does not report");
-  lanes_in_use = lanes;
+bool cpu_runs(Kernels k) {
+  return k == Kernels::sse2 || (k == Kernels::avx && cpu_has_avx()) || (k == Kernels::avx512 && cpu_has_avx512vl());
+}
+
+const char* kernels_name(Kernels k) {
+  return k == Kernels::avx512 ? "avx512" : k == Kernels::avx ? "avx" : "sse2";
+}
+
+void set_kernels(Kernels k) {
+  if (!cpu_runs(k))
+    throw std::invalid_argument(std::string("kernels: ") + kernels_name(k) + " needs an instruction set this CPU does not report");
+  kernels_in_use = k;
 }
 
 void compute_forces(Simulation& sim) {
@@ -313,12 +322,10 @@ void compute_forces(Simulation& sim) {
   for (std::size_t a = 0; a < N; ++a) { s.f[a].setZero(); s.t[a].setZero(); }
 
   // The order of the sums onto each ball: contacts, then bonds, each in (i, j) order, then walls.
-  if (lanes_in_use == 4) {
-    contact_pass4(s, E);
-    bond_pass4(sim);
-  } else {
-    contact_pass2(s, E);
-    bond_pass2(sim);
+  switch (kernels_in_use) {
+    case Kernels::avx512: contact_pass4x(s, E); bond_pass4x(sim); break;
+    case Kernels::avx: contact_pass4(s, E); bond_pass4(sim); break;
+    case Kernels::sse2: contact_pass2(s, E); bond_pass2(sim); break;
   }
   wall_pass(s, E);
 }
@@ -539,6 +546,10 @@ std::size_t integrate_balls(Scene& s, BallSums& sum, bool book, bool rotation, b
                                                           bool weightless) {
   return integrate_balls<Lane4>(s, sum, book, rotation, weightless);
 }
+[[CRUMBLE_AVX512, gnu::flatten]] std::size_t integrate_balls4x(Scene& s, BallSums& sum, bool book, bool rotation,
+                                                              bool weightless) {
+  return integrate_balls<Lane4>(s, sum, book, rotation, weightless);
+}
 
 }  // namespace
 
@@ -556,8 +567,10 @@ void advance(Simulation& sim) {
   // Without gravity the weight is exactly +0 (0 / m): the six divisions per ball are skipped.
   const bool weightless = std::memcmp(s.gravity.data(), Vec3::Zero().eval().data(), sizeof(Vec3)) == 0;
   BallSums sum{0.0, E.boundary, E.damping, E.body};
-  const std::size_t far = lanes_in_use == 4 ? integrate_balls4(s, sum, E.on, sim.rotation, weightless)
-                                            : integrate_balls2(s, sum, E.on, sim.rotation, weightless);
+  const std::size_t far =
+      kernels_in_use == Kernels::avx512 ? integrate_balls4x(s, sum, E.on, sim.rotation, weightless)
+      : kernels_in_use == Kernels::avx  ? integrate_balls4(s, sum, E.on, sim.rotation, weightless)
+                                        : integrate_balls2(s, sum, E.on, sim.rotation, weightless);
   const double kinetic = sum.kinetic;
   E.boundary = sum.boundary;
   E.damping = sum.damping;

@@ -66,13 +66,17 @@ void update_neighbors(Simulation& sim, bool force = false);
 // Critical time step of SPEC 1 over the current candidate pairs, bonds and walls, s.
 double critical_time_step(const Scene& s);
 
-// Width of the pair kernels that compute_forces runs: 4 pairs per instruction (AVX) on a CPU
-// that has AVX, else 2 (SSE2, every x86-64 CPU). Both give the same bits (core/lanes.hpp; the
-// lane tests and test_determinism check it); the width changes only the speed. Process-wide;
-// set_kernel_lanes(2) or (4) picks one (benchmarks, tests) and throws std::invalid_argument
-// for another width or for 4 on a CPU without AVX.
-int kernel_lanes();
-void set_kernel_lanes(int lanes);
+// The instruction sets the pair and ball kernels run on (core/lanes.hpp): two pairs (balls)
+// per instruction with SSE2, which every x86-64 CPU has; four with AVX; four with AVX-512VL's
+// 32 registers. All give the same bits (the lane tests and test_determinism check it): the
+// choice changes only the speed. Process-wide; by default the fastest this CPU runs.
+// set_kernels picks one (benchmarks, tests) and throws std::invalid_argument for a set this
+// CPU cannot run.
+enum class Kernels { sse2, avx, avx512 };
+Kernels kernels();
+void set_kernels(Kernels k);
+bool cpu_runs(Kernels k);
+const char* kernels_name(Kernels k);  // "sse2", "avx", "avx512"
 
 // Pair, bond and wall forces at step n (positions x(n), velocities v(n-1/2)); books friction
 // and released energies.

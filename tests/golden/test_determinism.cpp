@@ -5,8 +5,8 @@
 #include <Eigen/Geometry>
 #include <cstdio>
 #include <cstring>
+#include <vector>
 
-#include "core/lanes_avx.hpp"
 #include "engine/scene_build.hpp"
 #include "protocol/stages.hpp"
 #include "support/scene_builders.hpp"
@@ -74,31 +74,40 @@ TEST(Determinism, RigidMotionGivesMovedResult) {
   EXPECT_GT(a.ledger.friction, 0.0);  // the case exercised the shear springs
 }
 
-// The pair kernels run two pairs per instruction (SSE2) or four (AVX) (engine.hpp,
-// kernel_lanes): a crushing run of 8 agglomerates, isotropic compression then shearing that
-// breaks bonds, must give the same bits either way: state, every break and every ledger term.
-TEST(Determinism, TwoAndFourLanesGiveTheSameBits) {
+// The pair and ball kernels run two pairs (balls) per instruction (SSE2) or four (AVX, and
+// AVX-512VL with 32 registers) (engine.hpp, kernels): a crushing run of 8 agglomerates,
+// isotropic compression then shearing that breaks bonds, must give the same bits with every
+// set: state, every break and every ledger term.
+TEST(Determinism, EveryKernelSetGivesTheSameBits) {
   const SceneSpec spec = crushing_spec();
-  ASSERT_TRUE(cpu_has_avx()) << "the four-lane kernels need AVX";
-  Simulation runs[2] = {build_simulation(spec), build_simulation(spec)};
-  for (int k = 0; k < 2; ++k) {
-    set_kernel_lanes(k == 0 ? 2 : 4);
-    run_stages(runs[k], spec, {});
+  ASSERT_TRUE(cpu_runs(Kernels::avx)) << "the four-lane kernels need AVX";
+  const Kernels fastest = kernels();
+  std::vector<Kernels> sets{Kernels::sse2, Kernels::avx};
+  if (cpu_runs(Kernels::avx512)) sets.push_back(Kernels::avx512);  // the rest run as avx
+  std::vector<Simulation> runs;
+  for (Kernels k : sets) {
+    std::printf("kernels %s\n", kernels_name(k));
+    set_kernels(k);
+    runs.push_back(build_simulation(spec));
+    run_stages(runs.back(), spec, {});
   }
-  set_kernel_lanes(4);
-  const Simulation &two = runs[0], &four = runs[1];
+  set_kernels(fastest);
+  const Simulation& two = runs[0];
   ASSERT_GT(two.breaks.size(), 0u) << "the test needs bonds to break";
-  EXPECT_EQ(state_hash(two.scene), state_hash(four.scene));
-  ASSERT_EQ(two.breaks.size(), four.breaks.size());
-  for (std::size_t b = 0; b < two.breaks.size(); ++b) {
-    EXPECT_EQ(two.breaks[b].step, four.breaks[b].step);
-    EXPECT_EQ(two.breaks[b].bond, four.breaks[b].bond);
-    EXPECT_EQ(std::memcmp(&two.breaks[b].energy, &four.breaks[b].energy, sizeof(double)), 0);
+  EXPECT_GT(two.ledger.friction, 0.0);  // slips happened, so the slip branch of the kernel ran
+  for (std::size_t r = 1; r < runs.size(); ++r) {
+    const Simulation& four = runs[r];
+    EXPECT_EQ(state_hash(two.scene), state_hash(four.scene)) << kernels_name(sets[r]);
+    ASSERT_EQ(two.breaks.size(), four.breaks.size());
+    for (std::size_t b = 0; b < two.breaks.size(); ++b) {
+      EXPECT_EQ(two.breaks[b].step, four.breaks[b].step);
+      EXPECT_EQ(two.breaks[b].bond, four.breaks[b].bond);
+      EXPECT_EQ(std::memcmp(&two.breaks[b].energy, &four.breaks[b].energy, sizeof(double)), 0);
+    }
+    const EnergyLedger &a = two.ledger, &b = four.ledger;
+    const double terms[2][9] = {
+        {a.boundary, a.body, a.friction, a.damping, a.bond_released, a.contact_released, a.strain, a.bond, a.kinetic},
+        {b.boundary, b.body, b.friction, b.damping, b.bond_released, b.contact_released, b.strain, b.bond, b.kinetic}};
+    EXPECT_EQ(std::memcmp(terms[0], terms[1], sizeof(terms[0])), 0) << kernels_name(sets[r]);
   }
-  const EnergyLedger &a = two.ledger, &b = four.ledger;
-  const double terms[2][9] = {
-      {a.boundary, a.body, a.friction, a.damping, a.bond_released, a.contact_released, a.strain, a.bond, a.kinetic},
-      {b.boundary, b.body, b.friction, b.damping, b.bond_released, b.contact_released, b.strain, b.bond, b.kinetic}};
-  EXPECT_EQ(std::memcmp(terms[0], terms[1], sizeof(terms[0])), 0);
-  EXPECT_GT(a.friction, 0.0);  // slips happened, so the slip branch of the kernel ran
 }

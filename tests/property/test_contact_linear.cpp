@@ -248,7 +248,7 @@ RC_GTEST_PROP(ContactLinear, TwoLanesAreTwoSingleSteps, ()) {
                               [&](int a, const PairForces& F) { out[a] = F; });
 }
 RC_GTEST_PROP(ContactLinear, FourLanesAreFourSingleSteps, ()) {
-  // The engine runs four lanes exactly on CPUs with AVX (kernel_lanes); every x86-64 CPU
+  // The engine runs four lanes exactly on CPUs with AVX (engine.hpp, kernels); every x86-64 CPU
   // since 2011 has it, so a CPU without it fails here rather than skip the check.
   RC_ASSERT(cpu_has_avx());
   check_lanes_are_single_steps<4>(contact_steps4);

@@ -99,7 +99,7 @@ RC_GTEST_PROP(Leapfrog, TwoLanesAreTwoSingleBalls, ()) {
 }
 
 RC_GTEST_PROP(Leapfrog, FourLanesAreFourSingleBalls, ()) {
-  // The engine runs four lanes exactly on CPUs with AVX (kernel_lanes); every x86-64 CPU
+  // The engine runs four lanes exactly on CPUs with AVX (engine.hpp, kernels); every x86-64 CPU
   // since 2011 has it, so a CPU without it fails here rather than skip the check.
   RC_ASSERT(cpu_has_avx());
   const std::vector<Ball> balls{draw_ball(), draw_ball(), draw_ball(), draw_ball()};

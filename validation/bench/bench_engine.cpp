@@ -13,8 +13,9 @@
 //   bench_engine peak
 //       the core's measured peak for the build's instruction set (SSE2, no -march, no FMA
 //       under -ffp-contract=off): independent two-wide adds and multiplies, flops per ns of CPU.
-// Every mode takes --lanes=2 or --lanes=4 first (before the mode): the width of the pair
-// kernels (engine.hpp, kernel_lanes; default: 4 where the CPU has AVX), same bits either way.
+// Every mode takes --kernels=sse2|avx|avx512 first (before the mode): the instruction set of
+// the pair and ball kernels (engine.hpp, kernels; default: the fastest the CPU runs), same
+// bits either way.
 // Each repeat continues the same run; the median of the repeats is printed. On a shared
 // machine the CPU time (CLOCK_THREAD_CPUTIME_ID) is the steadier figure; compare codes only
 // side by side.
@@ -180,12 +181,17 @@ void time_and_report(Simulation& sim, int steps, int repeats, int frames_every, 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc > 1 && std::string(argv[1]).rfind("--lanes=", 0) == 0) {
-    set_kernel_lanes(std::atoi(argv[1] + 8));
+  if (argc > 1 && std::string(argv[1]).rfind("--kernels=", 0) == 0) {
+    const std::string k = argv[1] + 10;
+    if (k != "sse2" && k != "avx" && k != "avx512") {
+      std::fprintf(stderr, "bench_engine: --kernels=%s (allowed: sse2, avx, avx512)\n", k.c_str());
+      return 2;
+    }
+    set_kernels(k == "avx512" ? Kernels::avx512 : k == "avx" ? Kernels::avx : Kernels::sse2);
     --argc;
     ++argv;
   }
-  std::printf("pair kernels: %d lanes\n", kernel_lanes());
+  std::printf("kernels: %s\n", kernels_name(kernels()));
   const std::string mode = argc > 1 ? argv[1] : "pack";
   if (mode == "scene" && argc > 2) {
     const int steps = arg_int(argc, argv, 3, 400), repeats = arg_int(argc, argv, 4, 3);
@@ -213,7 +219,7 @@ int main(int argc, char** argv) {
   } else if (mode == "peak") {
     std::printf("peak: %.2f flops per ns of CPU (two-wide SSE2 adds and multiplies)\n", peak_flops_per_ns());
   } else {
-    std::fprintf(stderr, "usage: bench_engine [--lanes=2|4] MODE ...\n"
+    std::fprintf(stderr, "usage: bench_engine [--kernels=sse2|avx|avx512] MODE ...\n"
                          "       bench_engine scene FILE [steps] [repeats] [frames_every]\n"
                          "       bench_engine pack [n] [steps] [repeats] [press] [frames_every]\n"
                          "       bench_engine scaling [steps] [repeats]\n"
