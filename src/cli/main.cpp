@@ -130,6 +130,8 @@ void print_plan(const SceneSpec& spec, const Simulation& sim, const BuildReport&
   if (s.density_scaling > 1.0) std::printf("             density scaling x%.3g\n", s.density_scaling);
   else std::printf("             density scaling off\n");
   std::printf("             divergence     non-finite, moved > r, energy, wall overlap and crossing every step; ball overlap every %lld\n", (long long)kOverlapStride);
+  std::printf("kernels      %s: %s per instruction, the fastest set this CPU runs (every set gives the same bits)\n",
+              kernels_name(kernels()), kernels() == Kernels::sse2 ? "2 pairs or balls" : "4 pairs or balls");
 }
 
 void print_progress(const Progress& p) {

@@ -7,7 +7,7 @@
 // (tests/property/test_bond_parallel.cpp and test_contact_linear.cpp check it).
 //
 // Why: each instruction then does the work of two (four) pairs. The bond kernel takes 82 ns
-// per bond one at a time and 54 ns two at a time (physics/bond_parallel.hpp).
+// per bond one at a time, 54 two at a time and 17-18 four at a time (physics/bond_parallel.hpp).
 #pragma once
 #include <cmath>
 #include <cstddef>

@@ -9,13 +9,14 @@
 // the opposite force and moment, so Newton's third law holds by construction. The kernel is
 // header-inline and allocation-free: the engine calls it for every bond at every step.
 //
-// Cost (g++ 12 -O2, SSE2): about 330 floating-point operations per bond, 4 sqrt and 5
-// divisions on the path without a break. The kernel is written once over lanes
-// (core/lanes.hpp): bond_parallel_step runs it on one bond, bond_parallel_step2 on two at once
-// with the same bits. In a hot loop over 2,000 bonds: 82 ns per bond one at a time, 54 ns two
-// at a time; of the 54, carrying Fbs and Mbs onto the new plane takes 13 and the mid-step
-// normal 6 (measured by leaving each out). Four lanes (two SSE2 registers per value) took 70:
-// the kernel is bound by instruction throughput and register spills, not by latency.
+// Cost (g++ 12 -O2): about 330 floating-point operations per bond, 4 sqrt and 5 divisions on
+// the path without a break. The kernel is written once over lanes (core/lanes.hpp):
+// bond_parallel_step runs it on one bond, bond_parallel_steps on two (SSE2) or four (AVX) at
+// once with the same bits. In a hot loop over 2,000 bonds held in lanes: 82 ns per bond one at
+// a time, 36-54 two at a time, 17-18 four at a time in one AVX register (four lanes in two
+// SSE2 registers took 70: spills). Of the two-lane 54, carrying Fbs and Mbs onto the new plane
+// takes 13 and the mid-step normal 6 (measured by leaving each out). In the engine the moves
+// between the bonds, the balls and the lanes cost about as much again (bond_pass, engine.cpp).
 #pragma once
 #include <cstddef>
 #include <cstdint>
