@@ -11,8 +11,9 @@
 //   bench_engine scaling [steps=200] [repeats=3]
 //       the pack at n = 10, 20, 31, 46 (1,000, 8,000, 29,791, 97,336 balls).
 //   bench_engine peak
-//       the core's measured peak for the build's instruction set (SSE2, no -march, no FMA
-//       under -ffp-contract=off): independent two-wide adds and multiplies, flops per ns of CPU.
+//       the core's measured peak for the kernels' instruction sets (no FMA under
+//       -ffp-contract=off): independent two-wide SSE2 and four-wide AVX adds and multiplies,
+//       flops per ns of CPU.
 // Every mode takes --kernels=sse2|avx|avx512 first (before the mode): the instruction set of
 // the pair and ball kernels (engine.hpp, kernels; default: the fastest the CPU runs), same
 // bits either way.
@@ -24,13 +25,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
-#include <emmintrin.h>
 #include <filesystem>
 #include <memory>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "core/lanes_avx.hpp"
 #include "engine/scene_build.hpp"
 #include "io/scene_toml.hpp"
 #include "protocol/measure.hpp"
@@ -139,34 +140,34 @@ void describe(const Simulation& sim) {
 // Flops per ns of CPU time reached by 6 independent chains of two-wide adds and 6 of
 // multiplies (14 of the 16 SSE registers; enough to hide a 3-cycle latency on two add and two
 // multiply pipes); the best of 5 tries.
+// Independent adds and multiplies on the lane type L (Lane2: SSE2, Lane4: AVX), flops per ns.
+template <class L>
 double peak_flops_per_ns() {
   // Named variables, not an array: each chain must live in its own register.
-  __m128d a0 = _mm_set1_pd(1.0), a1 = _mm_set1_pd(1.1), a2 = _mm_set1_pd(1.2),
-          a3 = _mm_set1_pd(1.3), a4 = _mm_set1_pd(1.4), a5 = _mm_set1_pd(1.5);
-  __m128d m0 = _mm_set1_pd(1.0), m1 = _mm_set1_pd(0.9), m2 = _mm_set1_pd(0.8),
-          m3 = _mm_set1_pd(0.7), m4 = _mm_set1_pd(0.6), m5 = _mm_set1_pd(0.5);
-  const __m128d inc = _mm_set1_pd(1e-9), mul = _mm_set1_pd(1.0 + 1e-12);
+  L a0(1.0), a1(1.1), a2(1.2), a3(1.3), a4(1.4), a5(1.5);
+  L m0(1.0), m1(0.9), m2(0.8), m3(0.7), m4(0.6), m5(0.5);
+  const L inc(1e-9), mul(1.0 + 1e-12);
   const long iters = 50000000;
   double best = 0.0;
   for (int t = 0; t < 5; ++t) {
     const double c0 = cpu_seconds();
     for (long i = 0; i < iters; ++i) {
-      a0 = _mm_add_pd(a0, inc); m0 = _mm_mul_pd(m0, mul);
-      a1 = _mm_add_pd(a1, inc); m1 = _mm_mul_pd(m1, mul);
-      a2 = _mm_add_pd(a2, inc); m2 = _mm_mul_pd(m2, mul);
-      a3 = _mm_add_pd(a3, inc); m3 = _mm_mul_pd(m3, mul);
-      a4 = _mm_add_pd(a4, inc); m4 = _mm_mul_pd(m4, mul);
-      a5 = _mm_add_pd(a5, inc); m5 = _mm_mul_pd(m5, mul);
+      a0 = a0 + inc; m0 = m0 * mul;
+      a1 = a1 + inc; m1 = m1 * mul;
+      a2 = a2 + inc; m2 = m2 * mul;
+      a3 = a3 + inc; m3 = m3 * mul;
+      a4 = a4 + inc; m4 = m4 * mul;
+      a5 = a5 + inc; m5 = m5 * mul;
     }
     const double sec = cpu_seconds() - c0;
-    best = std::max(best, double(iters) * 12 * 2 / sec * 1e-9);  // 12 two-wide ops per iteration
+    best = std::max(best, double(iters) * 12 * L::width / sec * 1e-9);  // 12 W-wide ops per iteration
   }
-  const __m128d sum = _mm_add_pd(_mm_add_pd(_mm_add_pd(a0, a1), _mm_add_pd(a2, a3)),
-                                 _mm_add_pd(_mm_add_pd(a4, a5), _mm_add_pd(_mm_add_pd(m0, m1),
-                                 _mm_add_pd(_mm_add_pd(m2, m3), _mm_add_pd(m4, m5)))));
-  std::printf("(checksum %.3f)\n", _mm_cvtsd_f64(sum));
+  const Spill<L> sum(((a0 + a1) + (a2 + a3)) + ((a4 + a5) + ((m0 + m1) + ((m2 + m3) + (m4 + m5)))));
+  std::printf("(checksum %.3f)\n", sum.lane[0]);
   return best;
 }
+[[gnu::flatten]] double peak_sse2() { return peak_flops_per_ns<Lane2>(); }
+[[CRUMBLE_AVX, gnu::flatten]] double peak_avx() { return peak_flops_per_ns<Lane4>(); }
 
 int arg_int(int argc, char** argv, int k, int def) { return argc > k ? std::atoi(argv[k]) : def; }
 
@@ -217,7 +218,8 @@ int main(int argc, char** argv) {
     std::printf("| N | ns per ball-step, wall | cpu |\n|---|---|---|\n");
     for (const auto& [N, t] : rows) std::printf("| %zu | %.1f | %.1f |\n", N, t.wall_ns, t.cpu_ns);
   } else if (mode == "peak") {
-    std::printf("peak: %.2f flops per ns of CPU (two-wide SSE2 adds and multiplies)\n", peak_flops_per_ns());
+    std::printf("peak: %.2f flops per ns of CPU (two-wide SSE2 adds and multiplies)\n", peak_sse2());
+    if (cpu_has_avx()) std::printf("peak: %.2f flops per ns of CPU (four-wide AVX adds and multiplies)\n", peak_avx());
   } else {
     std::fprintf(stderr, "usage: bench_engine [--kernels=sse2|avx|avx512] MODE ...\n"
                          "       bench_engine scene FILE [steps] [repeats] [frames_every]\n"
