@@ -153,6 +153,7 @@ PairLanes<L> scene_lanes(const Scene& s, const Index* i, const Index* j) {
 // every call. Inlining is value-neutral (-ffp-contract=off). Splitting a loop into a compute
 // pass storing per-pair forces and an in-order scatter pass measured 2-3% slower than these
 // fused loops (validation/bench/README.md).
+
 // Overlapping pairs are stepped W at a time (contact_linear_steps, W lanes) and applied in
 // pair order, so every sum is that of a one-at-a-time loop, bit for bit. A pair that stopped
 // overlapping releases its shear spring at once; that touches only its own state and the
@@ -214,9 +215,9 @@ void contact_pass(Scene& s, EnergyLedger& E) {
 
 // The intact bonds W at a time through the W-lane kernel (core/lanes.hpp), the last few one
 // at a time; the outcomes are applied in bond order, so the sums onto each ball are those of
-// a one-at-a-time loop, bit for bit (bond_parallel_steps). Two lanes take 0.66x the time of
-// the one-bond loop (physics/bond_parallel.hpp; validation/bench/README.md). The arrays are
-// read through local pointers: through the Scene, g++ reloads them at every bond.
+// a one-at-a-time loop, bit for bit (bond_parallel_steps). The arrays are read through local
+// pointers: through the Scene, g++ reloads them at every bond (validation/bench/README.md,
+// session 4, has what each of these choices saved).
 template <class L>
 void bond_pass(Simulation& sim) {
   constexpr int W = L::width;

@@ -298,8 +298,8 @@ inline BondResult bond_parallel_step(const BondParams& p, BondState& s, const Pa
 // caller, core/lanes_avx.hpp: W = 4): p and s hold W entries, lane a of k is bond a's
 // kinematics; result(a, r) receives bond a's BondResult, in lane order. Bit for bit the
 // results of W calls of bond_parallel_step (tests/property/test_bond_parallel.cpp,
-// LanesAreSingleSteps), and faster: each instruction does the work of W bonds (54 against
-// 82 ns per bond with two lanes, above). A callback rather than an array of results: inlined,
+// TwoLanesAreTwoSingleSteps, FourLanesAreFourSingleSteps), and faster: each instruction does
+// the work of W bonds (above). A callback rather than an array of results: inlined,
 // the results go from the lanes to the balls without a round trip through memory.
 template <class L, class Result>
 inline void bond_parallel_steps(const BondParams* const* p, BondState* const* s,

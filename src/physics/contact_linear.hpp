@@ -195,7 +195,7 @@ inline PairForces contact_linear_step(const LinearContactParams& p, ContactState
 // core/lanes_avx.hpp: W = 4); p and s hold W entries, lane a of k is pair a's kinematics;
 // result(a, F) receives pair a's PairForces, in lane order (a callback, as
 // bond_parallel_steps). Bit for bit W contact_linear_step calls
-// (tests/property/test_contact_linear.cpp, LanesAreSingleSteps).
+// (tests/property/test_contact_linear.cpp, TwoLanesAreTwoSingleSteps, FourLanesAreFourSingleSteps).
 template <class L, class Result>
 inline void contact_linear_steps(const LinearContactParams* const* p, ContactState* const* s,
                                  const PairLanes<L>& k, double dt, Result&& result) {
