@@ -121,12 +121,7 @@ inline auto gather_mask(F&& f) {
 // Rows: N consecutive doubles at each of W addresses (fields laid out one after another in a
 // struct), value k of lane a being row[a][k]. load_rows turns them into N lane values and
 // store_rows back: one wide load or store per row and a few shuffles (a transpose) in place of
-// N gathers or spills of W scalars. The generic form works for any width and N; the overloads
-// for Lane2 (here) and Lane4 (core/lanes_avx.hpp) transpose. Same values either way.
-template <int N, class L>
-inline void load_rows(const double* const* row, L* v) {
-  for (int k = 0; k < N; ++k) v[k] = gather<L>([&](int a) { return row[a][k]; });
-}
+// N gathers or spills of W scalars. For Lane2 here, for Lane4 in core/lanes_avx.hpp.
 template <int N>
   requires(N % 2 == 0)
 inline void load_rows(const double* const* row, Lane2* v) {
@@ -150,20 +145,8 @@ struct Spill {
   alignas(32) double lane[L::width];
   explicit Spill(L a) { a.store(lane); }
 };
-template <int N, class L>
-inline void store_rows(double* const* row, const L* v) {
-  for (int k = 0; k < N; ++k) {
-    const Spill<L> s(v[k]);
-    for (int a = 0; a < L::width; ++a) row[a][k] = s.lane[a];
-  }
-}
 // W consecutive Vec3 (3 W doubles in a row, as in a std::vector<Vec3>) to and from lanes, lane
-// k being p[k]. Generic form, and a transpose of three loads for Lane2 (Lane4:
-// core/lanes_avx.hpp).
-template <class L>
-inline void load_vec3s(const Vec3* p, V3<L>& out) {
-  out = gather3<L>([&](int k) -> const Vec3& { return p[k]; });
-}
+// k being p[k]: three loads and a transpose (Lane4: core/lanes_avx.hpp).
 inline void load_vec3s(const Vec3* p, V3<Lane2>& out) {  // x0 y0 | z0 x1 | y1 z1
   const double* d = p->data();
   const __m128d m1 = _mm_loadu_pd(d), m2 = _mm_loadu_pd(d + 2), m3 = _mm_loadu_pd(d + 4);
@@ -182,11 +165,5 @@ struct Spill3 {
   explicit Spill3(const V3<L>& a) : x(a.x), y(a.y), z(a.z) {}
   Vec3 operator[](int k) const { return {x.lane[k], y.lane[k], z.lane[k]}; }
 };
-
-template <class L>
-inline void store_vec3s(Vec3* p, const V3<L>& a) {
-  const Spill3<L> s(a);
-  for (int k = 0; k < L::width; ++k) p[k] = s[k];
-}
 
 }  // namespace crumble

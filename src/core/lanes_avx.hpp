@@ -65,8 +65,8 @@ struct Mask4 {
   return Lane4(_mm256_blendv_pd(if_false.v, if_true.v, c.m));
 }
 
-// Rows (core/lanes.hpp) four lanes wide: a 4 x 4 transpose per four doubles of each row, a
-// 4 x 2 one for a pair of doubles.
+// Rows (core/lanes.hpp) four lanes wide: a 4 x 4 transpose per four doubles of each row; a
+// pair of doubles is stored by a 4 x 2 one.
 [[CRUMBLE_AVX]] inline void transpose4(__m256d& r0, __m256d& r1, __m256d& r2, __m256d& r3) {
   const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);  // 00 10 02 12, 01 11 03 13
   const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);  // 20 30 22 32, 21 31 23 33
@@ -94,14 +94,6 @@ template <int N>
     _mm256_storeu_pd(row[0] + k, r0); _mm256_storeu_pd(row[1] + k, r1);
     _mm256_storeu_pd(row[2] + k, r2); _mm256_storeu_pd(row[3] + k, r3);
   }
-}
-template <int N>
-  requires(N == 2)
-[[CRUMBLE_AVX]] inline void load_rows(const double* const* row, Lane4* v) {
-  const __m256d a = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(row[0])), _mm_loadu_pd(row[2]), 1);
-  const __m256d b = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(row[1])), _mm_loadu_pd(row[3]), 1);
-  v[0] = Lane4(_mm256_unpacklo_pd(a, b));  // row[0][0] row[1][0] row[2][0] row[3][0]
-  v[1] = Lane4(_mm256_unpackhi_pd(a, b));
 }
 template <int N>
   requires(N == 2)

@@ -449,34 +449,29 @@ void integrate_one(Scene& s, std::size_t a, BallSums& sum, bool book, bool rotat
                      V3<double>(s.m_book[a]), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   integrate_free(b, V3<double>(s.f[a]), V3<double>(s.t[a]), V3<double>(s.f_applied[a] + weight),
                  V3<double>(s.m_applied[a]), s.inv_m[a], s.inv_I[a], s.damping, dt, rotation);
-  if (s.fixed[a] & kFixTranslation) {
-    sum.boundary -= 0.5 * (s.f_book[a] + s.f[a]).dot(dt * s.v[a]);
-    s.f_book[a] = s.f[a];
-    sum.kinetic += 0.5 * s.v[a].squaredNorm() / s.inv_m[a];
-  } else {
+  // One degree of freedom: u its velocity (spin), booked its f_book (m_book), load the pair
+  // and wall force (moment), inv its inverse inertia; the rest from integrate_free.
+  auto finish = [&](bool held, Vec3& u, Vec3& booked, const Vec3& load, double inv, const V3<double>& u_new,
+                    const V3<double>& booked_new, double damping, double body, double kinetic) {
+    if (held) {
+      sum.boundary -= 0.5 * (booked + load).dot(dt * u);
+      booked = load;
+      sum.kinetic += 0.5 * u.squaredNorm() / inv;
+      return;
+    }
     if (book) {
-      sum.damping -= b.damping_t;
-      s.f_book[a] = b.f_book.vec();
+      sum.damping -= damping;
+      booked = booked_new.vec();
     }
-    sum.body += b.body_t;
-    sum.kinetic += b.kinetic_t;
-    s.v[a] = b.v.vec();
-  }
-  if (rotation) {
-    if (s.fixed[a] & kFixRotation) {
-      sum.boundary -= 0.5 * (s.m_book[a] + s.t[a]).dot(dt * s.w[a]);
-      s.m_book[a] = s.t[a];
-      sum.kinetic += 0.5 * s.w[a].squaredNorm() / s.inv_I[a];
-    } else {
-      if (book) {
-        sum.damping -= b.damping_r;
-        s.m_book[a] = b.m_book.vec();
-      }
-      sum.body += b.body_r;
-      sum.kinetic += b.kinetic_r;
-      s.w[a] = b.w.vec();
-    }
-  }
+    sum.body += body;
+    sum.kinetic += kinetic;
+    u = u_new.vec();
+  };
+  finish(s.fixed[a] & kFixTranslation, s.v[a], s.f_book[a], s.f[a], s.inv_m[a], b.v, b.f_book,
+         b.damping_t, b.body_t, b.kinetic_t);
+  if (rotation)
+    finish(s.fixed[a] & kFixRotation, s.w[a], s.m_book[a], s.t[a], s.inv_I[a], b.w, b.m_book,
+           b.damping_r, b.body_r, b.kinetic_r);
   s.x[a] += dt * s.v[a];
 }
 
@@ -509,7 +504,7 @@ std::size_t integrate_balls(Scene& s, BallSums& sum, bool book, bool rotation, b
     if (!weightless) {
       const V3<L> g(L(s.gravity.x()), L(s.gravity.y()), L(s.gravity.z()));
       f_body = f_body + (g / inv_m) / L(s.density_scaling);
-    } else {
+    } else {  // + 0 as in integrate_one: a -0 component becomes +0, the same bits
       f_body = f_body + V3<L>(L(0.0), L(0.0), L(0.0));
     }
     FreeBall<L> b{of3(s.v), of3(s.w), of3(s.f_book), of3(s.m_book), L(0.0), L(0.0), L(0.0), L(0.0), L(0.0), L(0.0)};
