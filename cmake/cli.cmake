@@ -32,3 +32,9 @@ if(CRUMBLE_TESTS)
            $<TARGET_FILE:crumble> ${CMAKE_BINARY_DIR}/resume-test)
   set_tests_properties(resume PROPERTIES TIMEOUT 1200)
 endif()
+
+if(CRUMBLE_TESTS)
+  add_test(NAME prepared COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/test_prepared.sh ${PROJECT_SOURCE_DIR}
+           $<TARGET_FILE:crumble> ${CMAKE_BINARY_DIR}/prepared-test)
+  set_tests_properties(prepared PROPERTIES TIMEOUT 600)
+endif()

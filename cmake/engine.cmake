@@ -6,7 +6,8 @@ add_library(crumble_engine STATIC
   src/protocol/measure.cpp
   src/protocol/stages.cpp
   src/io/run_output.cpp
-  src/io/checkpoint.cpp)
+  src/io/checkpoint.cpp
+  src/io/prepared.cpp)
 target_link_libraries(crumble_engine PUBLIC crumble_core crumble_bond crumble_breakage crumble_specimen)
 
 if(CRUMBLE_TESTS)
@@ -53,4 +54,8 @@ if(CRUMBLE_TESTS)
   crumble_test(test_ledger_order SOURCES tests/property/test_ledger_order.cpp LIBS crumble_engine)
   crumble_test(test_divergence SOURCES tests/property/test_divergence.cpp LIBS crumble_engine)
   crumble_test(test_skips SOURCES tests/golden/test_skips.cpp LIBS crumble_engine crumble_io)
+endif()
+
+if(CRUMBLE_TESTS)
+  crumble_test(test_prepared SOURCES tests/io/test_prepared.cpp LIBS crumble_engine)
 endif()

@@ -1,20 +1,25 @@
 #!/usr/bin/env bash
-# The paper's test matrix (issue 6): 4 frictions x 4 confining stresses, plus the uncrushable
-# specimens of Fig. 8b (unbreakable bonds) at one stress. One `crumble run` per case, N at a
-# time; resumable: a case whose summary.json says "status": "completed" is never rerun, any
-# other case folder is deleted and the case rerun from scratch.
+# The paper's test matrix: 4 frictions x 4 confining stresses, plus the uncrushable specimens of
+# Fig. 8b at one stress. Each confining stress is prepared once (`crumble run --prepare
+# isotropic`: the specimen compressed at friction 0.01) and every case of that stress is sheared
+# from the one prepared state (`crumble run --from`), the uncrushable ones with
+# stage.shear.unbreakable_bonds = true.
 #
 #   validation/run_matrix.sh [--scene SCENE] [--out DIR] [--jobs N] [--frictions "0.2 0.4 0.6 0.8"]
 #       [--stresses "400e3 600e3 800e3 1000e3"] [--uncrushable-stress 400e3|none]
-#       [--crumble PATH] [--dry-run]
+#       [--set KEY=VALUE ...] [--crumble PATH] [--dry-run]
+#   validation/run_matrix.sh [the same options] --one CASE     # run (or continue) one case
 #
-# Cases: DIR/s<stress>_mu<mu> (crushable) and DIR/s<stress>_mu<mu>_uncrushable; the log of each
-# is DIR/<case>.log. The rows at the uncrushable stress run first (issue 6 asks for that row
-# before the rest). --dry-run prints each case's state and the commands, and runs nothing.
-# Stopping: Ctrl-C or SIGTERM is passed to the running cases, which finish their step, write
-# their files (status "interrupted") and are rerun next time. A case holds DIR/<case>.lock while
-# it runs, so a second copy of this script (or one started after this one was killed with
-# SIGKILL, whose cases keep running) skips it instead of deleting a running case.
+# Folders: DIR/prep_s<stress> (the prepared state, DIR/prep_s<stress>/prepared.bin), then
+# DIR/s<stress>_mu<mu> and DIR/s<stress>_mu<mu>_uncrushable; the log of each is DIR/<name>.log.
+# `--set` options go to every shearing case (not to the preparations), e.g. a shorter
+# stage.shear.axial_strain. Order: the uncrushable stress first, its preparation, then its
+# cases, while the other stresses are prepared on the free cores.
+# Every run writes a checkpoint every 10 minutes of wall time; a stopped case (Ctrl-C, SIGTERM,
+# a kill, a reboot) continues from its checkpoint next time (--resume), a completed one is never
+# rerun. A case whose inputs changed (another scene file or options, or a preparation redone
+# since it started) is refused with a message: remove its folder to rerun it. A case holds DIR/<name>.lock while it runs, so a second copy of this
+# script on the same folder skips it instead of mixing two runs in one folder.
 set -euo pipefail
 
 REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -26,8 +31,10 @@ STRESSES="400e3 600e3 800e3 1000e3"
 UNC_STRESS=400e3
 CRUMBLE=${CRUMBLE:-$REPO/build/bin/crumble}
 DRY=0
+ONE=""
+EXTRA=()
 
-usage() { sed -n '2,17p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit "${1:-0}"; }
+usage() { sed -n '2,24p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit "${1:-0}"; }
 die() { echo "run_matrix.sh: $*" >&2; exit 2; }
 
 while (($#)); do
@@ -38,7 +45,9 @@ while (($#)); do
     --frictions) FRICTIONS=$2; shift 2 ;;
     --stresses) STRESSES=$2; shift 2 ;;
     --uncrushable-stress) UNC_STRESS=$2; shift 2 ;;
+    --set) EXTRA+=(--set "$2"); shift 2 ;;
     --crumble) CRUMBLE=$2; shift 2 ;;
+    --one) ONE=$2; shift 2 ;;
     --dry-run) DRY=1; shift ;;
     -h|--help) usage 0 ;;
     *) echo "run_matrix.sh: unknown argument '$1'" >&2; usage 2 ;;
@@ -61,144 +70,189 @@ if ((!DRY)); then
   mkdir -p "$OUT"
 fi
 
-# The case list, "name stress mu breakable": the uncrushable stress's row and its uncrushable
-# runs first, then the other stresses in the order given.
-CASES=()
+# The job list, "name stress mu breakable" (mu and breakable "-" for a preparation), in order.
+JOBS_LIST=()
 ordered=()
 for s in $STRESSES; do [[ $s == "$UNC_STRESS" ]] && ordered+=("$s"); done
 for s in $STRESSES; do [[ $s == "$UNC_STRESS" ]] || ordered+=("$s"); done
+[[ $UNC_STRESS != none && " $STRESSES " != *" $UNC_STRESS "* ]] && ordered+=("$UNC_STRESS")
 for s in "${ordered[@]}"; do
-  for mu in $FRICTIONS; do CASES+=("s${s}_mu${mu} $s $mu true"); done
+  JOBS_LIST+=("prep_s$s $s - -")
+  if [[ " $STRESSES " == *" $s "* ]]; then
+    for mu in $FRICTIONS; do JOBS_LIST+=("s${s}_mu${mu} $s $mu true"); done
+  fi
   if [[ $s == "$UNC_STRESS" ]]; then
-    for mu in $FRICTIONS; do CASES+=("s${s}_mu${mu}_uncrushable $s $mu false"); done
+    for mu in $FRICTIONS; do JOBS_LIST+=("s${s}_mu${mu}_uncrushable $s $mu false"); done
   fi
 done
-if [[ $UNC_STRESS != none ]] && [[ " $STRESSES " != *" $UNC_STRESS "* ]]; then
-  for mu in $FRICTIONS; do CASES+=("s${UNC_STRESS}_mu${mu}_uncrushable $UNC_STRESS $mu false"); done
-fi
 
-completed() { grep -qs '"status": "completed"' "$OUT/$1/summary.json"; }
-# Held by a running case (this script's or another's): flock -n fails while the lock is taken.
+job_of() {  # the job list entry of a name, in JOB
+  local j
+  for j in "${JOBS_LIST[@]}"; do [[ ${j%% *} == "$1" ]] && { JOB=$j; return 0; }; done
+  return 1
+}
+status_of() { sed -n 's/.*"status": "\([^"]*\)".*/\1/p' "$OUT/$1/summary.json" 2>/dev/null | head -n1; }
+finished() {  # a preparation that saved its state, or a case that completed
+  local st; st=$(status_of "$1")
+  if [[ $1 == prep_* ]]; then [[ $st == prepared && -f $OUT/$1/prepared.bin ]]; else [[ $st == completed ]]; fi
+}
+# Held by a running job (this script's or another's): flock -n fails while the lock is taken.
 busy() { [[ -e $OUT/$1.lock ]] && ! flock -n "$OUT/$1.lock" true; }
 json_number() { grep -o "\"$2\": [-0-9.eE+]*" "$1" | head -n1 | awk '{print $2}'; }
+# Wall time of a job's stages, earlier processes and (for a case) its preparation included.
+stage_seconds() { grep -o '"seconds": [-0-9.eE+]*' "$OUT/$1/summary.json" | awk '{s += $2} END {print s + 0}'; }
+prepared_hash() {  # the hash of the prepared state a preparation saved (its summary.json)
+  sed -n 's/.*"prepared": {"file": "[^"]*", "hash": "\([0-9a-f]*\)".*/\1/p' "$OUT/$1/summary.json" 2>/dev/null
+}
 
-state() {  # completed | running | partial (<why>) | missing
-  local name=$1 sj=$OUT/$1/summary.json
-  if completed "$name"; then echo completed
+# The crumble options of one job, without --out/--resume/--from, in ARGS.
+args_of() {
+  local name stress mu breakable
+  read -r name stress mu breakable <<< "$1"
+  if [[ $mu == - ]]; then
+    ARGS=(--prepare isotropic --set "stage.isotropic.confining_stress=$stress" --set output.checkpoint_minutes=10)
+  else
+    ARGS=(--set "stage.isotropic.confining_stress=$stress" --set "stage.shear.confining_stress=$stress"
+          --set "stage.shear.friction=$mu")
+    [[ $breakable == true ]] || ARGS+=(--set stage.shear.unbreakable_bonds=true)
+    ARGS+=("${EXTRA[@]}" --set output.checkpoint_minutes=10)
+  fi
+}
+
+state() {  # completed | prepared | running | stopped (<why>) | waiting | missing
+  local name=$1
+  if finished "$name"; then [[ $name == prep_* ]] && echo prepared || echo completed
   elif busy "$name"; then echo running
-  elif [[ -f $sj ]]; then echo "partial ($(grep -o '"status": "[^"]*"' "$sj" | cut -d'"' -f4))"
-  elif [[ -d $OUT/$name ]]; then echo "partial (no summary.json)"
+  elif [[ -f $OUT/$name/checkpoint.bin ]]; then echo "stopped ($(status_of "$name" || true); continues from its checkpoint)"
+  elif [[ -d $OUT/$name ]]; then echo "stopped before its first checkpoint (rerun from the start)"
+  elif [[ $name != prep_* ]] && ! finished "prep_s$(awk '{print $2}' <<< "$JOB")"; then echo "waiting for its preparation"
   else echo missing; fi
 }
 
-command_of() {  # the crumble command of one case, as an array in CMD
-  local name=$1 stress=$2 mu=$3 breakable=$4
-  CMD=("$CRUMBLE" run "$SCENE_ARG" --out "$OUT/$name" --set "stage.shear.friction=$mu"
-       --set "stage.isotropic.confining_stress=$stress" --set "stage.shear.confining_stress=$stress")
-  [[ $breakable == true ]] || CMD+=(--set bond_material.pb.breakable=false)
+# Runs (or continues) one job in the foreground; exit 0 when it is finished.
+run_one() {
+  job_of "$1" || die "no case '$1' in this matrix (cases: $(printf '%s ' "${JOBS_LIST[@]%% *}"))"
+  local name stress mu breakable
+  read -r name stress mu breakable <<< "$JOB"
+  args_of "$JOB"
+  local dir=$OUT/$name prep=$OUT/prep_s$stress
+  local inputs
+  inputs=$(printf '%s\n' "scene $SCENE_ARG $(sha256sum < "$SCENE_ABS" | cut -c1-16)" "${ARGS[@]}")
+  [[ $mu == - ]] || inputs+=$'\n'"from $(prepared_hash "prep_s$stress")"
+  exec 9> "$OUT/$name.lock"
+  flock -n 9 || { echo "run_matrix.sh: $name is running elsewhere (lock $OUT/$name.lock)" >&2; return 75; }
+  if [[ -f $dir/inputs.txt ]] && [[ $(cat "$dir/inputs.txt") != "$inputs" ]]; then
+    echo "run_matrix.sh: $name was started with other inputs (compare $dir/inputs.txt with:" >&2
+    printf '%s\n' "$inputs" | sed 's/^/    /' >&2
+    echo "); remove $dir to rerun it with these" >&2
+    return 3
+  fi
+  finished "$name" && return 0
+  if [[ $mu != - ]] && ! finished "prep_s$stress"; then
+    echo "run_matrix.sh: $name needs its preparation prep_s$stress, which has not finished" >&2; return 3
+  fi
+  cd "$REPO"
+  if [[ -f $dir/checkpoint.bin ]]; then
+    [[ -f $dir/inputs.txt ]] || printf '%s\n' "$inputs" > "$dir/inputs.txt"
+    stdbuf -oL "$CRUMBLE" run "$SCENE_ARG" --resume "$dir" "${ARGS[@]}" >> "$OUT/$name.log" 2>&1 || return $?
+  else
+    rm -rf "${dir:?}"
+    mkdir -p "$dir"
+    printf '%s\n' "$inputs" > "$dir/inputs.txt"
+    local from=()
+    [[ $mu == - ]] || from=(--from "$prep/prepared.bin")
+    stdbuf -oL "$CRUMBLE" run "$SCENE_ARG" --out "$dir" "${from[@]}" "${ARGS[@]}" > "$OUT/$name.log" 2>&1 || return $?
+    printf '%s\n' "$inputs" > "$dir/inputs.txt"  # crumble created the folder anew
+  fi
+  finished "$name"
 }
 
-# Seconds per case: the mean wall time of the completed cases in DIR; else, from running or
-# stopped cases' logs, the isotropic time (its last progress line: steps / rate) plus the shear
-# time (elapsed steps / rate + the "s left" crumble prints); else unknown.
-per_case_seconds() {
-  local walls=() c name
-  for c in "${CASES[@]}"; do
-    name=${c%% *}
-    completed "$name" && walls+=("$(json_number "$OUT/$name/summary.json" wall_seconds)")
-  done
-  if ((${#walls[@]})); then
-    printf '%s\n' "${walls[@]}" | awk '{s += $1} END {printf "%.0f completed-case mean\n", s / NR}'
-    return
-  fi
-  local logs=()
-  for c in "${CASES[@]}"; do name=${c%% *}; [[ -f $OUT/$name.log ]] && logs+=("$OUT/$name.log"); done
-  ((${#logs[@]})) || { echo "unknown"; return; }
-  awk '/^\[isotropic\] step/ {iso[FILENAME] = $3 / $4}
-       /^\[shear\] step .* s left/ {for (i = 1; i <= NF; i++) if ($i == "left") left = $(i - 2);
-                                     sh[FILENAME] = $3 / $4 + left}
-       END {for (f in sh) {s += sh[f] + iso[f]; n++}
-            if (n) printf "%.0f estimated from %d log(s)\n", s / n, n; else print "unknown"}' \
-      FS='[ ,]+' "${logs[@]}"
-}
+if [[ -n $ONE ]]; then run_one "$ONE"; exit $?; fi
 
 hms() { awk -v s="$1" 'BEGIN {printf "%dh%02dm", s / 3600, (s % 3600) / 60}'; }
 
-report() {  # the state of every case, what remains, and the estimate
-  local c name todo=0 running=0 est
-  echo "matrix: $SCENE_ARG -> $OUT (${#CASES[@]} cases, $JOBS jobs)"
-  for c in "${CASES[@]}"; do
-    name=${c%% *}
+report() {  # the state of every job and what remains
+  local j name todo=0 running=0
+  echo "matrix: $SCENE_ARG -> $OUT (${#JOBS_LIST[@]} jobs: $(grep -c . <<< "$(printf '%s\n' "${JOBS_LIST[@]}" | grep '^prep_')") preparations and the cases sheared from them; $JOBS at a time)"
+  for j in "${JOBS_LIST[@]}"; do
+    JOB=$j; name=${j%% *}
     local st; st=$(state "$name")
-    printf '  %-28s %s\n' "$name" "$st"
+    local took=""
+    if [[ $st == completed || $st == prepared ]]; then took=" in $(hms "$(stage_seconds "$name")")"; fi
+    printf '  %-28s %s%s\n' "$name" "$st" "$took"
     [[ $st == running ]] && running=$((running + 1))
-    [[ $st == completed || $st == running ]] || todo=$((todo + 1))
+    [[ $st == completed || $st == prepared || $st == running ]] || todo=$((todo + 1))
   done
-  est=$(per_case_seconds)
-  if [[ $est == unknown ]]; then
-    echo "remaining: $todo case(s) to run, $running running; no time estimate yet (none completed, no shear progress line logged)"
-  else
-    local sec=${est%% *} waves=$(((todo + JOBS - 1) / JOBS))
-    echo "remaining: $todo case(s) to run, $running running; about $(hms "$sec") per case (${est#* }), so about" \
-         "$(hms $((waves * sec))) of wall time in $waves round(s) of $JOBS job(s)"
-  fi
+  echo "remaining: $todo job(s) to run, $running running"
 }
 
 if ((DRY)); then
   report
-  echo "commands (run from $REPO, each with stdout and stderr to DIR/<case>.log):"
-  for c in "${CASES[@]}"; do
-    read -r name stress mu breakable <<< "$c"
+  echo "commands (run from $REPO, each with stdout and stderr to DIR/<name>.log):"
+  for j in "${JOBS_LIST[@]}"; do
+    JOB=$j
+    read -r name stress mu breakable <<< "$j"
     st=$(state "$name")
-    [[ $st == completed ]] && { echo "  # $name: completed, not rerun"; continue; }
+    [[ $st == completed || $st == prepared ]] && { echo "  # $name: $st, not rerun"; continue; }
     [[ $st == running ]] && { echo "  # $name: running elsewhere, skipped"; continue; }
-    command_of "$name" "$stress" "$mu" "$breakable"
-    [[ $st == missing ]] || echo "  rm -rf $OUT/$name   # $st: rerun from scratch"
-    echo "  ${CMD[*]} > $OUT/$name.log 2>&1"
+    args_of "$j"
+    if [[ -f $OUT/$name/checkpoint.bin ]]; then echo "  $CRUMBLE run $SCENE_ARG --resume $OUT/$name ${ARGS[*]}"
+    elif [[ $mu == - ]]; then echo "  $CRUMBLE run $SCENE_ARG --out $OUT/$name ${ARGS[*]}"
+    else echo "  $CRUMBLE run $SCENE_ARG --out $OUT/$name --from $OUT/prep_s$stress/prepared.bin ${ARGS[*]}   # after prep_s$stress"; fi
   done
   exit 0
 fi
 
 report
-declare -A PID_CASE=()
+declare -A PID_JOB=()
+declare -A FAILED=()
 stop() {
-  echo "run_matrix.sh: stopping ${#PID_CASE[@]} running case(s)" >&2
-  ((${#PID_CASE[@]})) && kill -TERM "${!PID_CASE[@]}" 2>/dev/null || true
+  echo "run_matrix.sh: stopping ${#PID_JOB[@]} running job(s)" >&2
+  ((${#PID_JOB[@]})) && pkill -TERM -P "$(printf '%s,' "${!PID_JOB[@]}" | sed 's/,$//')" 2>/dev/null || true
   wait || true
   report
   exit 130
 }
 trap stop INT TERM
 
-finish_one() {  # wait for any case to end and say how it ended
+finish_one() {  # wait for any job to end and say how it ended
   local pid rc=0
   wait -n -p pid || rc=$?
   [[ -n ${pid:-} ]] || return 0
-  local name=${PID_CASE[$pid]}
-  unset "PID_CASE[$pid]"
-  if completed "$name"; then
-    echo "finished $name in $(hms "$(json_number "$OUT/$name/summary.json" wall_seconds)")"
-  elif ((rc == 75)); then echo "skipped $name: running elsewhere"
-  else echo "FAILED $name (exit $rc): see $OUT/$name.log"; fi
+  local name=${PID_JOB[$pid]}
+  unset "PID_JOB[$pid]"
+  if finished "$name"; then echo "finished $name ($(hms "$(stage_seconds "$name")") of stages)"
+  elif ((rc == 75)); then echo "skipped $name: running elsewhere"; FAILED[$name]=1
+  else echo "FAILED $name (exit $rc): see $OUT/$name.log"; FAILED[$name]=1; fi
 }
 
-for c in "${CASES[@]}"; do
-  read -r name stress mu breakable <<< "$c"
-  completed "$name" && continue
-  while ((${#PID_CASE[@]} >= JOBS)); do finish_one; done
-  command_of "$name" "$stress" "$mu" "$breakable"
-  # The subshell takes the case's lock (fd 9, inherited by crumble through exec, so the lock
-  # lives exactly as long as the run), clears what a stopped run left and becomes crumble.
-  (
-    exec 9> "$OUT/$name.lock"
-    flock -n 9 || exit 75
-    completed "$name" && exit 0
-    rm -rf "${OUT:?}/$name"
-    cd "$REPO"
-    exec stdbuf -oL "${CMD[@]}" > "$OUT/$name.log" 2>&1
-  ) &
-  PID_CASE[$!]=$name
-  echo "started $name (pid $!)"
+# A job is ready when it has not finished, is not running or failed here, and (a case) its
+# preparation has finished; preparations that failed take their cases with them.
+next_ready() {
+  local j name stress mu
+  for j in "${JOBS_LIST[@]}"; do
+    read -r name stress mu _ <<< "$j"
+    finished "$name" && continue
+    [[ -n ${FAILED[$name]:-} ]] && continue
+    [[ " ${PID_JOB[*]} " == *" $name "* ]] && continue
+    if [[ $mu != - ]]; then
+      [[ -n ${FAILED[prep_s$stress]:-} ]] && { FAILED[$name]=1; echo "not run $name: its preparation prep_s$stress failed"; continue; }
+      finished "prep_s$stress" || continue
+    fi
+    READY=$name; return 0
+  done
+  return 1
+}
+
+while :; do
+  while ((${#PID_JOB[@]} < JOBS)) && next_ready; do
+    "${BASH_SOURCE[0]}" --scene "$SCENE_ARG" --out "$OUT" --frictions "$FRICTIONS" --stresses "$STRESSES" \
+      --uncrushable-stress "$UNC_STRESS" "${EXTRA[@]}" --crumble "$CRUMBLE" --one "$READY" &
+    PID_JOB[$!]=$READY
+    echo "started $READY (pid $!)"
+  done
+  ((${#PID_JOB[@]})) || break
+  finish_one
 done
-while ((${#PID_CASE[@]})); do finish_one; done
 report
+((${#FAILED[@]} == 0))

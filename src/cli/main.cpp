@@ -1,5 +1,6 @@
 // crumble: the command line (SPEC 8).
 //   crumble run SCENE.toml [--out DIR] [--set KEY=VALUE ...] [--resume DIR]
+//                          [--prepare STAGE] [--from PREPARED]
 //   crumble check SCENE.toml [--set KEY=VALUE ...]
 //   crumble analyze FRAME.vtp [--density RHO]
 #include <unistd.h>
@@ -17,6 +18,7 @@
 #include "breakage/psd.hpp"
 #include "engine/scene_build.hpp"
 #include "io/checkpoint.hpp"
+#include "io/prepared.hpp"
 #include "io/run_output.hpp"
 #include "io/scene_toml.hpp"
 #ifdef CRUMBLE_HAVE_VTK
@@ -149,16 +151,30 @@ void print_progress(const Progress& p) {
                (long long)p.stage_step, p.steps_per_second, eta, p.detail.c_str(), tty ? "" : "\n");
 }
 
+// Where a run came from and what it saved, for summary.json.
+struct Origin {
+  std::int64_t resumed_from = -1;  // step of the checkpoint it resumed from, -1: none
+  PreparedOrigin from;             // the prepared state it started from
+  std::string prepared_file, prepared_hash;  // the prepared state it saved
+};
+
 std::string summary_json(const SceneSpec& spec, const std::string& hash, const Simulation& sim,
                          const std::vector<StageResult>& stages, double seconds,
-                         const std::string& status, std::int64_t resumed_from) {
+                         const std::string& status, const Origin& origin) {
   const Scene& s = sim.scene;
   std::ostringstream j;
   j.precision(17);
   j << "{\n  \"scene\": " << json_string(spec.path) << ",\n  \"scene_hash\": \"" << hash << "\",\n";
   j << "  \"crumble_commit\": \"" << CRUMBLE_COMMIT << "\",\n";
   j << "  \"status\": " << json_string(status) << ",\n  \"seed\": " << spec.run.seed << ",\n";
-  j << "  \"resumed_from_step\": " << (resumed_from < 0 ? std::string("null") : std::to_string(resumed_from)) << ",\n";
+  j << "  \"resumed_from_step\": " << (origin.resumed_from < 0 ? std::string("null") : std::to_string(origin.resumed_from)) << ",\n";
+  j << "  \"prepared_from\": ";
+  if (origin.from.hash.empty()) j << "null,\n";
+  else j << "{\"file\": " << json_string(origin.from.file) << ", \"hash\": \"" << origin.from.hash << "\", \"after_stage\": "
+         << json_string(origin.from.after_stage) << ", \"step\": " << origin.from.step << "},\n";
+  j << "  \"prepared\": ";
+  if (origin.prepared_hash.empty()) j << "null,\n";
+  else j << "{\"file\": " << json_string(origin.prepared_file) << ", \"hash\": \"" << origin.prepared_hash << "\"},\n";
   j << "  \"dt\": " << s.dt << ",\n  \"steps\": " << s.step << ",\n  \"time\": " << s.time << ",\n";
   j << "  \"balls\": " << s.size() << ",\n  \"bonds\": " << s.bonds.size()
     << ",\n  \"bonds_intact\": " << count_intact(s) << ",\n  \"breaks\": " << sim.breaks.size()
@@ -188,8 +204,23 @@ int cmd_check(const std::string& path, const std::vector<std::string>& sets) {
   return 0;
 }
 
+// Writes `text` as out_dir/name (the files a run from a prepared state continues).
+void write_text(const std::string& dir, const char* name, const std::string& text) {
+  const std::string path = dir + "/" + name;
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  f << text;
+  if (!f.flush()) throw std::runtime_error("cannot write " + path);
+}
+
+std::string file_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
 int cmd_run(const std::string& path, std::string out_dir, const std::vector<std::string>& sets,
-            const std::string& resume_dir) {
+            const std::string& resume_dir, std::string prepare_after, const std::string& from) {
   const auto t0 = std::chrono::steady_clock::now();
   const SceneSpec spec = read_scene(path, sets);
   const std::string hash = scene_hash(path, sets);
@@ -197,29 +228,65 @@ int cmd_run(const std::string& path, std::string out_dir, const std::vector<std:
     if (!out_dir.empty() && out_dir != resume_dir)
       throw std::runtime_error("--out " + out_dir + " and --resume " + resume_dir +
                                " differ: a resumed run continues in the folder it wrote");
+    if (!from.empty())
+      throw std::runtime_error("--from and --resume together: a resumed run continues from its checkpoint, which "
+                               "remembers the prepared state it started from; give --resume alone");
     out_dir = resume_dir;
   }
   if (out_dir.empty()) out_dir = "out/" + std::filesystem::path(path).stem().string();
+  if (!prepare_after.empty()) stage_index(spec, prepare_after, "--prepare");
 
   Simulation sim;
   RunProgress progress;
   std::optional<RunOutput> out;
   std::vector<std::pair<double, std::string>> frames0, walls0;
-  std::int64_t resumed_from = -1;
+  Origin origin;
+  CheckpointExtras extras;  // carried through this run's checkpoints
   if (!resume_dir.empty()) {
     Checkpoint c = read_checkpoint_file(resume_dir, hash);
     if (c.commit != CRUMBLE_COMMIT)
       std::fprintf(stderr, "warning: %s was written by crumble %s, this is %s: the continuation may round differently\n",
                    checkpoint_path(resume_dir).c_str(), c.commit.c_str(), CRUMBLE_COMMIT);
+    if (!prepare_after.empty() && !c.extras.prepare_after.empty() && prepare_after != c.extras.prepare_after)
+      throw std::runtime_error("--prepare " + prepare_after + ": the run in " + resume_dir + " was started with --prepare " +
+                               c.extras.prepare_after + "; resume it without --prepare or with the same stage");
+    extras.started_from = origin.from = c.extras.started_from;
+    extras.prepare_after = prepare_after.empty() ? c.extras.prepare_after : prepare_after;
     sim = std::move(c.sim);
     progress = std::move(c.progress);
     out.emplace(out_dir, c.cursor);
     frames0 = std::move(c.cursor.frames);
     walls0 = std::move(c.cursor.walls);
-    resumed_from = sim.scene.step;
+    origin.resumed_from = sim.scene.step;
     std::printf("resumed      %s at step %lld: stage '%s' after %lld of its steps\n", checkpoint_path(resume_dir).c_str(),
                 (long long)sim.scene.step, progress.stage < spec.stages.size() ? spec.stages[progress.stage].name.c_str() : "(done)",
                 (long long)progress.k);
+  } else if (!from.empty()) {
+    Checkpoint c = read_prepared_file(from, spec);
+    if (c.commit != CRUMBLE_COMMIT)
+      std::fprintf(stderr, "warning: %s was written by crumble %s, this is %s: the continuation may round differently\n",
+                   from.c_str(), c.commit.c_str(), CRUMBLE_COMMIT);
+    const PreparedSection& pre = *c.extras.prepared;
+    extras.prepare_after = prepare_after;
+    extras.started_from = origin.from = PreparedOrigin{from, hex(c.checksum), pre.after_stage, c.sim.scene.step};
+    sim = std::move(c.sim);
+    sim.ledger.on = spec.output.energy;  // [output] is this run's own
+    progress = std::move(c.progress);
+    // The folder starts with the preparation's rows, so its files are those of one whole run.
+    std::filesystem::create_directories(out_dir);
+    std::filesystem::remove(checkpoint_path(out_dir));
+    write_text(out_dir, "history.csv", pre.history);
+    write_text(out_dir, "breaks.csv", pre.breaks);
+    write_text(out_dir, "psd.csv", pre.psd);
+    OutputCursor cursor;
+    cursor.history_bytes = std::int64_t(pre.history.size());
+    cursor.breaks_bytes = std::int64_t(pre.breaks.size());
+    cursor.psd_bytes = std::int64_t(pre.psd.size());
+    cursor.breaks_written = c.cursor.breaks_written;
+    out.emplace(out_dir, cursor);
+    std::printf("prepared     %s (%s): stage '%s' done at step %lld; %zu balls, %zu of %zu bonds intact\n", from.c_str(),
+                origin.from.hash.c_str(), pre.after_stage.c_str(), (long long)sim.scene.step, sim.scene.size(),
+                count_intact(sim.scene), sim.scene.bonds.size());
   } else {
     BuildReport rep;
     sim = build_simulation(spec, &rep);
@@ -260,16 +327,40 @@ int cmd_run(const std::string& path, std::string out_dir, const std::vector<std:
 #endif
     RunProgress at = p;
     at.seconds_before = stage_seconds;
-    write_checkpoint_file(out_dir, checkpoint_bytes(hash, CRUMBLE_COMMIT, s, at, cursor));
+    write_checkpoint_file(out_dir, checkpoint_bytes(hash, CRUMBLE_COMMIT, s, at, cursor, extras));
+  };
+  // --prepare STAGE: at the end of that stage the state and the files so far become
+  // DIR/prepared.bin, and the run stops there.
+  hooks.stage_end = [&](const Simulation& s, const RunProgress& next) {
+    if (prepare_after.empty() && extras.prepare_after.empty()) return false;
+    const std::string& stage = extras.prepare_after.empty() ? prepare_after : extras.prepare_after;
+    if (next.stage == 0 || spec.stages[next.stage - 1].name != stage) return false;
+    out->new_breaks(s);
+    const OutputCursor cursor = out->cursor();
+    CheckpointExtras saved;
+    saved.started_from = extras.started_from;
+    PreparedSection& pre = saved.prepared.emplace();
+    pre.after_stage = stage;
+    pre.keys = prepared_keys(spec, next.stage - 1);
+    pre.history = file_text(out_dir + "/history.csv").substr(0, std::size_t(cursor.history_bytes));
+    pre.breaks = file_text(out_dir + "/breaks.csv").substr(0, std::size_t(cursor.breaks_bytes));
+    pre.psd = file_text(out_dir + "/psd.csv").substr(0, std::size_t(cursor.psd_bytes));
+    const std::string bytes = checkpoint_bytes(hash, CRUMBLE_COMMIT, s, next, cursor, saved);
+    write_file_atomically(prepared_path(out_dir), bytes);
+    origin.prepared_file = prepared_path(out_dir);
+    origin.prepared_hash = hex(parse_checkpoint(bytes, origin.prepared_file).checksum);
+    return true;
   };
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 
+  if (extras.prepare_after.empty()) extras.prepare_after = prepare_after;
   std::vector<StageResult> stages;
   std::string status = "completed";
   int code = 0;
   try {
     stages = run_stages(sim, spec, hooks, std::move(progress));
+    if (!origin.prepared_hash.empty()) status = "prepared";
   } catch (const Interrupted& e) {
     std::fprintf(stderr, "\n%s\n", e.what());
     status = std::string("interrupted: ") + e.what();
@@ -287,7 +378,7 @@ int cmd_run(const std::string& path, std::string out_dir, const std::vector<std:
   const Fragments f = scene_fragments(sim.scene);
   out->final_state(sim.scene, f);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  out->summary(summary_json(spec, hash, sim, stages, seconds, status, resumed_from));
+  out->summary(summary_json(spec, hash, sim, stages, seconds, status, origin));
   if (isatty(2)) std::fprintf(stderr, "\n");
   for (const StageResult& r : stages)
     std::printf("stage %-12s %lld steps in %.1f s, %lld of %lld bonds broke (%.2f%%)%s\n", r.name.c_str(),
@@ -296,6 +387,9 @@ int cmd_run(const std::string& path, std::string out_dir, const std::vector<std:
                 r.bonds_overstressed ? (", " + std::to_string(r.bonds_overstressed) + " held past their strength").c_str() : "");
   std::printf("%s after %lld steps in %.1f s; results in %s/ (history.csv, summary.json, final.csv, breaks.csv, psd.csv)\n",
               code ? "stopped" : "done", (long long)sim.scene.step, seconds, out_dir.c_str());
+  if (!origin.prepared_hash.empty())
+    std::printf("prepared     %s (%s): start later stages from it with crumble run %s --from %s [--set ...]\n",
+                origin.prepared_file.c_str(), origin.prepared_hash.c_str(), path.c_str(), origin.prepared_file.c_str());
   return code;
 }
 
@@ -326,7 +420,7 @@ int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // the plan reaches a log file before the run starts
   CLI::App app{"crumble: a reference DEM engine for crushable granular materials"};
   app.require_subcommand(1);
-  std::string scene, out, frame, resume;
+  std::string scene, out, frame, resume, prepare, from;
   std::vector<std::string> sets;
   double density = 2600.0;
   CLI::App* run = app.add_subcommand("run", "run a scene");
@@ -334,6 +428,9 @@ int main(int argc, char** argv) {
   run->add_option("--out", out, "output folder (default out/<scene name>)");
   run->add_option("--set", sets, "override a scene key: KEY=VALUE (TOML value)");
   run->add_option("--resume", resume, "continue the run in DIR from its last checkpoint (same scene and --set)");
+  run->add_option("--prepare", prepare, "stop at the end of stage STAGE and save the state as DIR/prepared.bin");
+  run->add_option("--from", from, "start after the stage a prepared state (FILE, from --prepare) was saved at; "
+                                  "--set may change [output] and the later stages");
   CLI::App* check = app.add_subcommand("check", "validate a scene and print what it resolves to");
   check->add_option("scene", scene, "scene file (TOML)")->required();
   check->add_option("--set", sets, "override a scene key: KEY=VALUE (TOML value)");
@@ -342,7 +439,7 @@ int main(int argc, char** argv) {
   analyze->add_option("--density", density, "ball density for masses, kg/m^3 (default 2600)");
   CLI11_PARSE(app, argc, argv);
   try {
-    if (*run) return cmd_run(scene, out, sets, resume);
+    if (*run) return cmd_run(scene, out, sets, resume, prepare, from);
     if (*check) return cmd_check(scene, sets);
     return cmd_analyze(frame, density);
   } catch (const SceneError& e) {

@@ -185,6 +185,10 @@ template <class A, class S> void visit_cursor(A& a, S& c) {
   a.seq(c.frames, [&](auto& e) { a(e.first); a(e.second); });
   a.seq(c.walls, [&](auto& e) { a(e.first); a(e.second); });
 }
+template <class A, class S> void visit_origin(A& a, S& o) { a(o.file); a(o.hash); a(o.after_stage); a(o.step); }
+template <class A, class S> void visit_prepared(A& a, S& p) {
+  a(p.after_stage); a(p.keys); a(p.history); a(p.breaks); a(p.psd);
+}
 
 }  // namespace
 
@@ -192,14 +196,18 @@ std::string checkpoint_path(const std::string& dir) { return dir + "/checkpoint.
 
 std::string checkpoint_bytes(const std::string& scene_hash, const std::string& commit,
                              const Simulation& sim, const RunProgress& progress,
-                             const OutputCursor& cursor) {
+                             const OutputCursor& cursor, const CheckpointExtras& extras) {
   Writer w;
   w(scene_hash);
   w(commit);
   w(sim.scene.step);
+  visit_origin(w, extras.started_from);
+  w(extras.prepare_after);
   visit_simulation(w, sim);
   visit_progress(w, progress);
   visit_cursor(w, cursor);
+  w(extras.prepared.has_value());
+  if (extras.prepared) visit_prepared(w, *extras.prepared);
   std::string out(kMagic, sizeof kMagic);
   const std::uint32_t version = kCheckpointVersion;
   const std::uint64_t length = w.buf.size();
@@ -218,9 +226,9 @@ Checkpoint parse_checkpoint(const std::string& bytes, const std::string& source)
   std::uint64_t length;
   std::memcpy(&version, bytes.data() + 8, 4);
   std::memcpy(&length, bytes.data() + 12, 8);
-  if (version != kCheckpointVersion)
+  if (version != 1 && version != kCheckpointVersion)
     throw CheckpointError(source + ": checkpoint format version " + std::to_string(version) +
-                          ", this crumble reads version " + std::to_string(kCheckpointVersion) +
+                          ", this crumble reads versions 1 to " + std::to_string(kCheckpointVersion) +
                           "; resume it with the crumble that wrote it");
   if (bytes.size() != kHeader + length + 8)
     throw CheckpointError(source + ": truncated or padded (" + std::to_string(bytes.size()) +
@@ -230,21 +238,35 @@ Checkpoint parse_checkpoint(const std::string& bytes, const std::string& source)
   if (sum != fnv1a(bytes.data() + kHeader, length))
     throw CheckpointError(source + ": checksum mismatch (the file is corrupted); not loaded");
   Checkpoint c;
+  c.checksum = sum;
   Reader r{bytes, kHeader, kHeader + length, source};
   std::int64_t step;
   r(c.scene_hash);
   r(c.commit);
   r(step);
+  if (version >= 2) {
+    visit_origin(r, c.extras.started_from);
+    r(c.extras.prepare_after);
+  }
   visit_simulation(r, c.sim);
   visit_progress(r, c.progress);
   visit_cursor(r, c.cursor);
+  if (version >= 2) {
+    bool prepared;
+    r(prepared);
+    if (prepared) visit_prepared(r, c.extras.prepared.emplace());
+  }
   if (r.pos != r.end) throw CheckpointError(source + ": malformed payload (bytes left over)");
   if (step != c.sim.scene.step) throw CheckpointError(source + ": malformed payload (step mismatch)");
   return c;
 }
 
 void write_checkpoint_file(const std::string& dir, const std::string& bytes) {
-  const std::string path = checkpoint_path(dir), tmp = path + ".tmp";
+  write_file_atomically(checkpoint_path(dir), bytes);
+}
+
+void write_file_atomically(const std::string& path, const std::string& bytes) {
+  const std::string tmp = path + ".tmp";
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (fd < 0) throw std::runtime_error("cannot write " + tmp + ": " + std::strerror(errno));
   std::size_t done = 0;
@@ -255,7 +277,7 @@ void write_checkpoint_file(const std::string& dir, const std::string& bytes) {
       const std::string why = std::strerror(errno);
       ::close(fd);
       ::unlink(tmp.c_str());
-      throw std::runtime_error("cannot write " + tmp + ": " + why + " (disk full?); the previous checkpoint is kept");
+      throw std::runtime_error("cannot write " + tmp + ": " + why + " (disk full?); the previous " + path + " is kept");
     }
     done += std::size_t(n);
   }
@@ -263,7 +285,7 @@ void write_checkpoint_file(const std::string& dir, const std::string& bytes) {
   ::close(fd);
   if (!synced || std::rename(tmp.c_str(), path.c_str()) != 0) {
     ::unlink(tmp.c_str());
-    throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno) + "; the previous checkpoint is kept");
+    throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno) + "; the previous file is kept");
   }
 }
 

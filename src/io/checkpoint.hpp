@@ -1,5 +1,7 @@
-// Checkpoints (issue 8): the whole state of a run in one file, from which `crumble run SCENE
-// --resume DIR` continues bit for bit as if the run had never stopped.
+// Checkpoints: the whole state of a run in one file, from which `crumble run SCENE --resume DIR`
+// continues bit for bit as if the run had never stopped. A prepared specimen (`crumble run
+// --prepare STAGE`, io/prepared.hpp) is a checkpoint taken at the end of a stage with a
+// prepared section: what acted up to then and the run's files so far.
 //
 // What is stored: every array of the Scene (balls, candidate pairs with their shear springs,
 // ball-wall pairs, bonds with forces, moments and state, bond materials, walls with velocities
@@ -18,10 +20,13 @@
 //             and arrays as a u64 count then their elements
 //   u64       FNV-1a 64 of the payload
 // The payload starts with the scene hash (scene file + --set overrides), the crumble commit
-// and the step. A checkpoint is written to DIR/checkpoint.bin.tmp, flushed to disk (fsync) and
+// and the step; version 2 then has the run's origin (CheckpointExtras: the prepared state it
+// started from, the stage it prepares) and, after the cursor, the optional prepared section.
+// Version 1 files (no extras) are still read. A checkpoint is written to DIR/checkpoint.bin.tmp, flushed to disk (fsync) and
 // renamed over DIR/checkpoint.bin, so a kill at any moment leaves the previous one intact.
 #pragma once
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -31,7 +36,7 @@
 
 namespace crumble {
 
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+inline constexpr std::uint32_t kCheckpointVersion = 2;
 
 // A checkpoint that cannot be used: truncated, corrupted, from another format or scene.
 struct CheckpointError : std::runtime_error { using std::runtime_error::runtime_error; };
@@ -43,24 +48,52 @@ struct OutputCursor {
   std::vector<std::pair<double, std::string>> frames, walls;  // .pvd entries (time s, file)
 };
 
+// What a prepared specimen holds besides the state: the stage it was saved after, the scene's
+// keys that acted up to then (one "key = value" line each, io/prepared.hpp), and the contents
+// of history.csv, breaks.csv and psd.csv at that point, which a run started from it continues.
+struct PreparedSection {
+  std::string after_stage;
+  std::vector<std::string> keys;
+  std::string history, breaks, psd;
+};
+
+// The prepared state a run started from (empty hash: it started from the scene).
+struct PreparedOrigin {
+  std::string file;         // as given to --from
+  std::string hash;         // its checksum, 16 hex digits
+  std::string after_stage;  // the stage it was saved after
+  std::int64_t step = -1;   // the step it was saved at
+};
+
+// Where a run came from and where it stops, carried through its checkpoints.
+struct CheckpointExtras {
+  PreparedOrigin started_from;
+  std::string prepare_after;  // the stage after which it saves a prepared state and stops, or ""
+  std::optional<PreparedSection> prepared;  // present in a prepared specimen file only
+};
+
 struct Checkpoint {
   std::string scene_hash;  // of the scene file and its --set overrides
   std::string commit;      // crumble commit that wrote it (a different one may round differently)
   Simulation sim;
   RunProgress progress;
   OutputCursor cursor;
+  CheckpointExtras extras;
+  std::uint64_t checksum = 0;  // FNV-1a 64 of the payload: identifies the file's content
 };
 
 // Serialises to the format above (header, payload, checksum).
 std::string checkpoint_bytes(const std::string& scene_hash, const std::string& commit,
                              const Simulation& sim, const RunProgress& progress,
-                             const OutputCursor& cursor);
+                             const OutputCursor& cursor, const CheckpointExtras& extras = {});
 // Parses what checkpoint_bytes wrote. Throws CheckpointError naming `source` and what is wrong
 // (bad magic, other version, truncated, checksum mismatch, trailing bytes).
 Checkpoint parse_checkpoint(const std::string& bytes, const std::string& source);
 
-// DIR/checkpoint.bin, written atomically (temporary file, fsync, rename). Throws
-// std::runtime_error naming the path if it cannot be written.
+// `path`, written atomically (temporary file path.tmp, fsync, rename). Throws
+// std::runtime_error naming the path if it cannot be written; the previous file is then kept.
+void write_file_atomically(const std::string& path, const std::string& bytes);
+// DIR/checkpoint.bin, written atomically.
 void write_checkpoint_file(const std::string& dir, const std::string& bytes);
 // Reads and parses DIR/checkpoint.bin; refuses one written for another scene hash.
 Checkpoint read_checkpoint_file(const std::string& dir, const std::string& scene_hash);

@@ -122,8 +122,9 @@ struct StageSpec {
   double axial_strain = 0.20;            // target (triaxial)
   double servo_gain = 0.5;               // alpha of G = alpha A / (Kn Nc dt) (SPEC 5)
   double servo_max_speed = 0.1;          // m/s, cap of a servo-wall speed (triaxial: 10 x platen_velocity unless given)
-  // free and isotropic: bonds cannot break during the stage (specimen preparation, SPEC 4's
-  // remedy for the overlaps left by replacing exo-spheres with agglomerates).
+  // Bonds cannot break during the stage: in a preparation stage the remedy for the overlaps
+  // left by replacing exo-spheres with agglomerates; in a triaxial stage the uncrushable
+  // comparison specimen sheared from the same prepared state as the crushable one.
   bool unbreakable_bonds = false;
   int line = 0;
 };

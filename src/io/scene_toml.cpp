@@ -41,7 +41,7 @@ const Keys kIsotropicKeys = {"name", "kind", "confining_stress", "friction", "in
                              "servo_max_speed", "unbreakable_bonds"};
 const Keys kTriaxialKeys = {"name", "kind", "confining_stress", "friction", "intra_friction",
                             "platen_velocity", "axial_strain", "servo_gain", "servo_max_speed",
-                            "max_steps"};
+                            "max_steps", "unbreakable_bonds"};
 
 bool is_named_array(std::string_view k) {
   return std::find(kNamedArrays.begin(), kNamedArrays.end(), k) != kNamedArrays.end();
@@ -362,7 +362,7 @@ class SceneReader {
       // at 10x the platen speed it stays within 0.34% (README, "Speed and limits").
       const double cap = st.kind == StageKind::triaxial ? 10.0 * st.platen_velocity : st.servo_max_speed;
       st.servo_max_speed = s.number("servo_max_speed", kPositive, cap);
-      if (st.kind == StageKind::isotropic) st.unbreakable_bonds = s.boolean("unbreakable_bonds", false);
+      st.unbreakable_bonds = s.boolean("unbreakable_bonds", false);
       spec_.stages.push_back(st);
     }
   }

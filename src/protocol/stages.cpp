@@ -210,6 +210,11 @@ std::vector<StageResult> run_stages(Simulation& sim, const SceneSpec& spec, cons
     p = RunProgress{};
     p.stage = stage;
     p.results = std::move(results);
+    if (hooks.stage_end) {
+      RunProgress next = p;
+      next.stage = stage + 1;
+      if (hooks.stage_end(sim, next)) return p.results;
+    }
   }
   return p.results;
 }

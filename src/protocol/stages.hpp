@@ -36,6 +36,10 @@ struct RunHooks {
   // consistent point to continue from. `stopping`: the run is about to stop on a signal;
   // `stage_seconds`: wall time of the stage so far, earlier processes included.
   std::function<void(const Simulation&, const RunProgress&, bool stopping, double stage_seconds)> checkpoint;
+  // After each stage has finished, with `next` positioned at the start of the following stage
+  // (what run_stages would continue from): true stops the run there, and run_stages returns the
+  // results of the stages done. A prepared specimen is saved from here.
+  std::function<bool(const Simulation&, const RunProgress& next)> stage_end;
 };
 
 // A run stopped from outside (SIGINT/SIGTERM) between two steps.

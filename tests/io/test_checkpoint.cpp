@@ -1,4 +1,4 @@
-// Checkpoints (issue 8): a run stopped at step k and continued from its checkpoint ends in the
+// Checkpoints: a run stopped at step k and continued from its checkpoint ends in the
 // same state, bit for bit, as the run that never stopped, and writes the same rows; a truncated,
 // corrupted, foreign or other-version checkpoint is refused with a message, never loaded.
 #include <gtest/gtest.h>
@@ -173,4 +173,35 @@ TEST(Checkpoint, RefusesDamagedForeignAndOtherVersionFiles) {
     EXPECT_NE(std::string(e.what()).find("another scene"), std::string::npos) << e.what();
   }
   std::filesystem::remove_all(dir);
+}
+
+TEST(Checkpoint, ReadsVersionOneFiles) {
+  // Version 1 had no run origin (prepared state, --prepare stage) and no prepared section. Made
+  // from a version 2 file without them: the origin's three empty strings and step, the empty
+  // --prepare stage (40 bytes after the step) and the final "no prepared section" flag.
+  const SceneSpec spec = test::gas_in_box(3, 1e-3, 0.5, 0.4, 0.1, 2e-6, 50);
+  const Recorded r = run(spec, build_simulation(spec), {}, {50});
+  ASSERT_EQ(r.checkpoints.size(), 1u);
+  const std::string v2 = r.checkpoints[0];
+  const std::size_t header = 20, after_step = header + 8 + 5 + 8 + 6 + 8;  // "scene", "commit", step
+  std::string payload = v2.substr(header, v2.size() - header - 8);
+  payload.erase(after_step - header, 40);
+  ASSERT_EQ(payload.back(), '\0');
+  payload.pop_back();
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : payload) { h ^= c; h *= 1099511628211ull; }
+  const std::uint32_t version = 1;
+  const std::uint64_t length = payload.size();
+  std::string v1 = v2.substr(0, 8);
+  v1.append(reinterpret_cast<const char*>(&version), 4);
+  v1.append(reinterpret_cast<const char*>(&length), 8);
+  v1 += payload;
+  v1.append(reinterpret_cast<const char*>(&h), 8);
+  const Checkpoint c = parse_checkpoint(v1, "v1.bin");
+  EXPECT_EQ(c.sim.scene.step, 50);
+  EXPECT_EQ(state_hash(c.sim.scene), r.hash);
+  EXPECT_TRUE(c.extras.started_from.hash.empty());
+  EXPECT_FALSE(c.extras.prepared.has_value());
+  // Written again, it is the version 2 file it came from.
+  EXPECT_EQ(checkpoint_bytes("scene", "commit", c.sim, c.progress, c.cursor), v2);
 }
