@@ -134,6 +134,7 @@ std::vector<std::string> prepared_keys(const SceneSpec& spec, std::size_t last_s
     k.number(at + "servo_gain", st.servo_gain);
     k.number(at + "servo_max_speed", st.servo_max_speed);
     k.flag(at + "unbreakable_bonds", st.unbreakable_bonds);
+    k.optional(at + "local_damping", st.local_damping);
   }
   return k.lines;
 }

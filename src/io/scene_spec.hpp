@@ -126,6 +126,7 @@ struct StageSpec {
   // left by replacing exo-spheres with agglomerates; in a triaxial stage the uncrushable
   // comparison specimen sheared from the same prepared state as the crushable one.
   bool unbreakable_bonds = false;
+  std::optional<double> local_damping;  // [0, 1): the stage's damping alpha; absent: [run]'s
   int line = 0;
 };
 

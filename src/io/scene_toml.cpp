@@ -34,14 +34,14 @@ const Keys kWallKeys = {"name", "point", "normal", "velocity", "kn", "ks", "fric
 const Keys kStageKeys = {"name", "kind", "duration", "steps", "confining_stress", "friction",
                          "intra_friction", "stress_tolerance", "unbalanced_ratio", "max_steps",
                          "platen_velocity", "axial_strain", "servo_gain", "servo_max_speed",
-                         "unbreakable_bonds"};
-const Keys kFreeKeys = {"name", "kind", "duration", "steps", "unbreakable_bonds"};
+                         "unbreakable_bonds", "local_damping"};
+const Keys kFreeKeys = {"name", "kind", "duration", "steps", "unbreakable_bonds", "local_damping"};
 const Keys kIsotropicKeys = {"name", "kind", "confining_stress", "friction", "intra_friction",
                              "stress_tolerance", "unbalanced_ratio", "max_steps", "servo_gain",
-                             "servo_max_speed", "unbreakable_bonds"};
+                             "servo_max_speed", "unbreakable_bonds", "local_damping"};
 const Keys kTriaxialKeys = {"name", "kind", "confining_stress", "friction", "intra_friction",
                             "platen_velocity", "axial_strain", "servo_gain", "servo_max_speed",
-                            "max_steps", "unbreakable_bonds"};
+                            "max_steps", "unbreakable_bonds", "local_damping"};
 
 bool is_named_array(std::string_view k) {
   return std::find(kNamedArrays.begin(), kNamedArrays.end(), k) != kNamedArrays.end();
@@ -340,6 +340,7 @@ class SceneReader {
           s.fail_at(*s.find("steps"), "steps", "given together with duration", one);
         if (!st.duration && !st.steps) s.fail_missing("duration", one);
         st.unbreakable_bonds = s.boolean("unbreakable_bonds", false);
+        st.local_damping = s.opt_number("local_damping", kLowerUnit);
         spec_.stages.push_back(st);
         continue;
       }
@@ -363,6 +364,7 @@ class SceneReader {
       const double cap = st.kind == StageKind::triaxial ? 10.0 * st.platen_velocity : st.servo_max_speed;
       st.servo_max_speed = s.number("servo_max_speed", kPositive, cap);
       st.unbreakable_bonds = s.boolean("unbreakable_bonds", false);
+      st.local_damping = s.opt_number("local_damping", kLowerUnit);
       spec_.stages.push_back(st);
     }
   }

@@ -106,6 +106,7 @@ struct StageRunner {
     s.stage_friction = st.friction ? *st.friction : -1.0;
     s.stage_intra_friction = st.intra_friction ? *st.intra_friction : -1.0;
     s.suspend_breakage = st.unbreakable_bonds;
+    s.damping = st.local_damping ? *st.local_damping : spec.run.local_damping;
     update_neighbors(sim, true);
     refresh_pair_friction(s);
     if (!spec.run.dt) s.dt = spec.run.dt_safety * critical_time_step(s);

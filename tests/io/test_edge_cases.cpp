@@ -156,6 +156,26 @@ TEST(EdgeCases, SingleBallUnderLocalDampingFallsAtReducedGravity) {
   EXPECT_EQ(sim.scene.x[0].x(), 0.0);
 }
 
+// A stage's local_damping replaces [run]'s for that stage only: three stages of free fall at
+// 0.7 ([run]), 0.2 (the stage's own) and 0.7 again (no key) gain 0.3, 0.8 and 0.3 of g dt a step.
+TEST(EdgeCases, StageLocalDampingActsForItsStageOnly) {
+  const Lines l = join({{"[run]", "dt = 1.0e-4", "gravity = [0.0, 0.0, -9.81]", "local_damping = 0.7"}, kMaterial,
+                        ball("[0.0, 0.0, 0.5]"),
+                        {"[[stage]]", "name = \"a\"", "kind = \"free\"", "steps = 200",
+                         "[[stage]]", "name = \"b\"", "kind = \"free\"", "steps = 300", "local_damping = 0.2",
+                         "[[stage]]", "name = \"c\"", "kind = \"free\"", "steps = 100"}});
+  const SceneSpec spec = read_scene_text(text_of(l), "t.toml");
+  Simulation sim = build_simulation(spec);
+  run_stages(sim, spec, RunHooks{});
+  const double g_dt = -9.81 * 1.0e-4;
+  // The first step starts at rest, where damping has no direction to act against.
+  EXPECT_NEAR(sim.scene.v[0].z(), g_dt * (1 + 199 * 0.3 + 300 * 0.8 + 100 * 0.3), 1e-12);  // rounding of 600 steps
+  EXPECT_THROW(read_scene_text(text_of(join({{"[run]", "dt = 1.0e-4"}, kMaterial, ball("[0.0, 0.0, 0.5]"),
+                                             {"[[stage]]", "name = \"a\"", "kind = \"free\"", "steps = 2",
+                                              "local_damping = 1.0"}})), "t.toml"),
+               SceneError);
+}
+
 // With no contact, dt_crit is the ball's own (SPEC 1): min(sqrt(m / kn), sqrt(I / (ks r^2)))
 // with I = 2/5 m r^2, and dt = dt_safety dt_crit. Without gravity the ball stays where it is.
 TEST(EdgeCases, SingleBallTimeStepFromItsOwnStiffness) {
