@@ -279,7 +279,10 @@ def claim3(runs, unc):
     soft = [x < SOFTENING for x in ratio]
     ok = soft == [r.mu >= 0.6 for r in runs]
     kinds = ["softening" if s else "hardening" for s in soft]
-    measured = "q_end / q_peak: " + "; ".join(f"mu {r.mu:g}: {x:.3f} ({k})" for r, x, k in zip(runs, ratio, kinds))
+    measured = "q_end / q_peak: " + "; ".join(
+        f"mu {r.mu:g}: {x:.3f} ({k}" + ("" if k == ("softening" if r.mu >= 0.6 else "hardening") else ", the paper: "
+                                       + ("softening" if r.mu >= 0.6 else "hardening")) + ")"
+        for r, x, k in zip(runs, ratio, kinds))
     wrong = [r for r, s in zip(runs, soft) if s != (r.mu >= 0.6)]
     note = "" if ok else (", ".join(f"mu {r.mu:g} " + ("softens" if r.mu < 0.6 else "still hardens") for r in wrong)
                           + f"; the runs end at {pct(min(end(r, 'axial_strain') for r in runs))} axial strain and q "
@@ -294,8 +297,10 @@ def claim4(runs, unc):
         i = int(np.argmax(ev))
         neg = np.nonzero(ev[i:] < 0)[0]
         cross = pct(ea[i + neg[0]]) if neg.size else "never"
-        ok &= bool(ev[i] > 0 and 0.01 <= ea[i] <= 0.03 and ev[-1] < ev[i])
-        parts.append(f"mu {r.mu:g}: eps_v peaks at {pct(ev[i])} at eps_a {pct(ea[i])}, negative from {cross}")
+        good = bool(ev[i] > 0 and 0.01 <= ea[i] <= 0.03 and ev[-1] < ev[i])
+        ok &= good
+        parts.append(f"mu {r.mu:g}: eps_v peaks at {pct(ev[i])} at eps_a {pct(ea[i])}, negative from {cross}"
+                     + (" (ok)" if good else " (no)"))
     cross = [r.c["axial_strain"][np.argmax(r.c["volumetric_strain"]):][
         r.c["volumetric_strain"][np.argmax(r.c["volumetric_strain"]):] < 0] for r in runs]
     first = [float(c[0]) for c in cross if c.size]
@@ -328,12 +333,22 @@ def claim6(runs, unc):
     return measured, verdict(ok), note
 
 
+SLIGHTLY = 1.5  # claim 7: "a little higher" read as B_r < B_b <= 1.5 B_r
+CHECK_STRAINS = (0.05, 0.10, 0.20)  # claim 7's axial strains (those a run reaches)
+
+
 def claim7(runs, unc):
     frac = [float(np.mean(r.c["bond_broken_ratio"] >= r.c["breakage_index"])) for r in runs]
-    ok = all(f >= 0.95 for f in frac) and all(end(r, "bond_broken_ratio") > end(r, "breakage_index") for r in runs)
-    measured = (f"rows with B_b >= B_r: {listing(runs, frac, pct)}; at the end B_b / B_r: "
-                + listing(runs, [(end(r, 'bond_broken_ratio'), end(r, 'breakage_index')) for r in runs],
-                          lambda v: f"{pct(v[0])} / {pct(v[1])}"))
+    parts, ok = [], all(f >= 0.95 for f in frac)
+    for r in runs:
+        at = [e for e in CHECK_STRAINS if e <= end(r, "axial_strain") + 1e-9]
+        ratios = [(e, at_strain(r, "bond_broken_ratio", e), at_strain(r, "breakage_index", e)) for e in at]
+        good = [bool(br > 0 and br < bb <= SLIGHTLY * br) for _, bb, br in ratios]
+        ok &= bool(good) and all(good)
+        parts.append(f"mu {r.mu:g}: " + ", ".join(
+            f"at {pct(e)} {pct(bb)} / {pct(br)} = " + (f"{bb / br:.2f}" if br > 0 else "inf") + (" ok" if g else " no")
+            for (e, bb, br), g in zip(ratios, good)))
+    measured = (f"rows with B_b >= B_r: {listing(runs, frac, pct)}; B_b / B_r (Eq. 2): " + "; ".join(parts))
     below = [(r.c["bond_broken_ratio"] < r.c["breakage_index"]) for r in runs]
     note = "" if ok else ("rows with B_b < B_r: " + "; ".join(
         f"mu {r.mu:g}: {int(b.sum())}, {int((b & (r.c['bond_broken_ratio'] == 0)).sum())} of them before any break"
@@ -374,8 +389,10 @@ def claim9(runs, unc):
         d = lambda *cols: sum(end(r, c) - at_strain(r, c, 0.03) for c in cols)
         ef, stored = d("E_friction"), d("E_strain", "E_bond", "E_kinetic")
         ed, ew = d("E_damping", "E_bond_released", "E_contact_released", "energy_residual"), d("E_boundary")
-        ok &= bool(ef > 0 and ef > ed and abs(stored) <= 0.2 * ef)
-        parts.append(f"mu {r.mu:g}: dE_f {mj(ef)}, d(E_c+E_pb+E_k) {mj(stored)}, dE_d {mj(ed)}, dE_w {mj(ew)}")
+        good = bool(ef > 0 and ef > ed and abs(stored) <= 0.2 * ef)
+        ok &= good
+        parts.append(f"mu {r.mu:g}: dE_f {mj(ef)}, d(E_c+E_pb+E_k) {mj(stored)}, dE_d {mj(ed)}, dE_w {mj(ew)}"
+                     + (" (ok)" if good else " (no)"))
     note = "" if ok else "local damping (0.7, SPEC 1; the paper states none) takes a large share of the work"
     return "increments from 3% to the end: " + "; ".join(parts), verdict(ok), note
 
@@ -425,7 +442,8 @@ CLAIMS = [
      "every run: eps_v peaks above 0 at an axial strain within 1-3%, and falls after", claim4),
     ("dilation rises with mu", "eps_v at the end falls strictly with mu", claim5),
     ("B_b and B_r rise with mu", "end values of B_b and B_r (Eq. 2) rise strictly", claim6),
-    ("B_b slightly above B_r", "every run: B_b >= B_r (Eq. 2) in at least 95% of the rows, and B_b > B_r at the end", claim7),
+    ("B_b slightly above B_r", "every run: B_b >= B_r (Eq. 2) in at least 95% of the rows, and at each of 5%, 10% "
+     f"and 20% axial strain it reaches B_r < B_b <= {SLIGHTLY:g} B_r (\"a little higher\")", claim7),
     ("the PSD changes most between 0.6 and 3.6 mm",
      "every run: at least half (log D) of the band where passing rises by at least half its largest rise "
      "(first to last psd.csv snapshot, elastic shortening discounted) lies in 0.6-3.6 mm", claim8),
