@@ -15,6 +15,7 @@ Needs Debian's python3-numpy and python3-matplotlib (viz/figures.py draws the fi
 import argparse
 import csv
 import datetime
+import gzip
 import json
 import os
 import re
@@ -39,8 +40,10 @@ SMALL_RE = re.compile(r"^small_mu(?P<mu>[0-9.]+)$")
 
 
 def read_csv(path):
-    """(header, rows); a last row cut short by a killed run is dropped."""
-    with open(path, newline="") as f:
+    """(header, rows) of a CSV file or its .gz form; a last row cut short by a killed run is dropped."""
+    if not os.path.isfile(path) and os.path.isfile(path + ".gz"):
+        path += ".gz"
+    with (gzip.open(path, "rt", newline="") if path.endswith(".gz") else open(path, newline="")) as f:
         rows = list(csv.reader(f))
     body = rows[1:]
     if body and len(body[-1]) != len(rows[0]):
@@ -59,7 +62,7 @@ class Run:
             with open(os.path.join(folder, "summary.json")) as f:
                 self.summary = json.load(f)
         self.completed = bool(self.summary) and self.summary.get("status") == "completed"
-        self.scene = (self.summary or {}).get("scene") or self.log_scene() or scene_of.get(self.name)
+        self.scene = scene_path((self.summary or {}).get("scene") or self.log_scene() or scene_of.get(self.name))
         self.spec = load_scene(self.scene)
         shear = self.stage("shear") or {}
         self.mu = shear.get("friction", mu)  # summary.json's value when it records one
@@ -101,6 +104,19 @@ class Run:
         return last, [float(r) for s, r in found if s == last]
 
 
+def scene_path(path):
+    """A scene inside the repository by its repository-relative path, however it was given."""
+    if path and os.path.isabs(path) and os.path.commonpath([path, REPO]) == REPO:
+        return os.path.relpath(path, REPO)
+    return path
+
+
+def stage_seconds(summary):
+    """Wall time of a run's stages over every process that ran them (a resumed or prepared run's
+    summary.json gives each stage's whole time; wall_seconds is the last process's alone)."""
+    return sum(st["seconds"] for st in summary["stages"])
+
+
 def load_scene(path):
     if not path:
         return None
@@ -129,8 +145,9 @@ def find_runs(runs_dir, scene_of):
     runs = []
     for name in sorted(os.listdir(runs_dir)):
         folder = os.path.join(runs_dir, name)
-        if not os.path.isfile(os.path.join(folder, "history.csv")):
-            continue
+        if name.startswith("prep_") or not any(
+                os.path.isfile(os.path.join(folder, f)) for f in ("history.csv", "history.csv.gz")):
+            continue  # a preparation is not a case: its rows open every case sheared from it
         m, s = CASE_RE.match(name), SMALL_RE.match(name)
         if m:
             runs.append(Run(folder, float(m["mu"]), float(m["stress"]), not m["unc"], scene_of))
@@ -341,7 +358,7 @@ def claim7(runs, unc):
     frac = [float(np.mean(r.c["bond_broken_ratio"] >= r.c["breakage_index"])) for r in runs]
     parts, ok = [], all(f >= 0.95 for f in frac)
     for r in runs:
-        at = [e for e in CHECK_STRAINS if e <= end(r, "axial_strain") + 1e-9]
+        at = [e for e in CHECK_STRAINS if e <= end(r, "axial_strain") + 5e-4]  # the last row: a step short
         ratios = [(e, at_strain(r, "bond_broken_ratio", e), at_strain(r, "breakage_index", e)) for e in at]
         good = [bool(br > 0 and br < bb <= SLIGHTLY * br) for _, bb, br in ratios]
         ok &= bool(good) and all(good)
@@ -472,7 +489,7 @@ def machine():
     mem = next((l.split()[1] for l in open("/proc/meminfo") if l.startswith("MemTotal")), "0")
     return [f"- machine: `{sh('uname', '-a')}`", f"- CPU: {cpu}, {os.cpu_count()} cores, "
             f"{int(mem) / 2**20:.1f} GiB memory", f"- commit: `{sh('git', '-C', REPO, 'rev-parse', '--short', 'HEAD')}` "
-            "(the repository when this report was made; summary.json does not record the binary's commit)",
+            "(the repository when this report was made; each run's binary is in the run table's commit column)",
             f"- load average when this report was made: {open('/proc/loadavg').read().split()[0]} "
             "(the run times below are wall-clock and grow when runs share the cores)"]
 
@@ -514,19 +531,20 @@ def figures(crush, unc, fig_dir):
 
 
 def run_times(runs):
-    lines = ["| run | status | balls | bonds | dt (s) | isotropic: steps, s | shear: steps, s | wall (s) | steps/s |",
-             "|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| run | commit | status | balls | bonds | dt (s) | isotropic: steps, s | shear: steps, s | "
+             "stages (s) | steps/s |", "|---|---|---|---|---|---|---|---|---|---|"]
     for r in runs:
         s = r.summary
         if s:
             st = {x["name"]: f"{x['steps']}, {x['seconds']:.0f}" for x in s["stages"]}
-            lines.append(f"| {r.name} | {s['status']} | {s['balls']} | {s['bonds']} | {s['dt']:.4g} | "
-                         f"{st.get('isotropic', '-')} | {st.get('shear', '-')} | {s['wall_seconds']:.0f} | "
-                         f"{s['steps'] / s['wall_seconds']:.0f} |")
+            sec = stage_seconds(s)
+            lines.append(f"| {r.name} | {s.get('crumble_commit', '-')} | {s['status']} | {s['balls']} | {s['bonds']} | "
+                         f"{s['dt']:.4g} | {st.get('isotropic', '-')} | {st.get('shear', '-')} | {sec:.0f} | "
+                         f"{s['steps'] / sec:.0f} |")
         else:
             stage, rates = r.log_rates()
             rate = f"{statistics.median(rates[-10:]):.0f} (log)" if rates else "-"
-            lines.append(f"| {r.name} | running or stopped: {r.stages[-1]} stage, step {r.all['step'][-1]:.0f} | - | "
+            lines.append(f"| {r.name} | - | running or stopped: {r.stages[-1]} stage, step {r.all['step'][-1]:.0f} | - | "
                          f"{r.all['bonds_intact'][0]:.0f} | {r.all['time'][-1] / r.all['step'][-1]:.4g} | - | - | - | {rate} |")
     return lines
 
@@ -548,8 +566,8 @@ def case_time(scene, runs):
     """(seconds per case or None, how it was found, in-progress lines) for one scene."""
     done = [r for r in runs if r.completed and r.scene == scene]
     if done:
-        sec = statistics.mean(r.summary["wall_seconds"] for r in done)
-        return sec, f"mean wall time of {len(done)} completed run(s) of this scene", []
+        sec = statistics.mean(stage_seconds(r.summary) for r in done)
+        return sec, f"mean wall time of the stages of {len(done)} completed run(s) of this scene", []
     notes, best = [], None
     for r in runs:
         if r.completed or r.scene != scene:

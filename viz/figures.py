@@ -12,6 +12,7 @@ holds m), energies in J or mJ/uJ (one unit per figure, chosen from the largest v
 Run with Debian's /usr/bin/python3 (it sees python3-matplotlib and python3-numpy).
 """
 import argparse
+import gzip
 import csv
 import json
 import math
@@ -70,9 +71,14 @@ def warn(msg):
     print(f"figures.py: {msg}", file=sys.stderr)
 
 
+def open_text(path):
+    """A text file, or its gzip-compressed form (committed results keep history.csv.gz)."""
+    return gzip.open(path, "rt", newline="") if path.endswith(".gz") else open(path, newline="")
+
+
 def read_history(path):
-    """history.csv -> (stage names per row, {column: list of float}). Checks row lengths."""
-    with open(path, newline="") as f:
+    """history.csv (or history.csv.gz) -> (stage names per row, {column: list of float})."""
+    with open_text(path) as f:
         rows = list(csv.reader(f))
     if not rows:
         raise RunError(f"{path} is empty (no header)")
@@ -142,6 +148,8 @@ def load_run(folder, label, wanted_stage):
     if not os.path.isdir(folder):
         raise RunError(f"run folder '{folder}' does not exist")
     hist = os.path.join(folder, "history.csv")
+    if not os.path.isfile(hist) and os.path.isfile(hist + ".gz"):
+        hist += ".gz"
     if not os.path.isfile(hist):
         raise RunError(f"run folder '{folder}' has no history.csv")
     stages, cols = read_history(hist)

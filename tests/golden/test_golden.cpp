@@ -105,10 +105,9 @@ TEST(Golden, ShortRunStateHash) {
   EXPECT_EQ(expected, hash) << "regenerate with CRUMBLE_REGENERATE=1 if the change of bits is intended";
 }
 
-// Paper claims 1-2: peak q and peak q/p rise with mu. On this 40-agglomerate specimen the
-// peaks rise from 0.2 to 0.6 and fall back a little at 0.8 (1.83 against 2.00 MPa; a
-// softening specimen whose peak is one noisy event: see validation/REPORT.md), so the CI check
-// is the end points, which a specimen of this size resolves; the full ordering is printed.
+// Paper claims 1-2: peak q and peak q/p rise with mu. On this 40-agglomerate specimen peak q
+// rises at every step of the sweep (reference/small_sweep.txt: 1.46, 1.72, 2.24, 2.72 MPa), and
+// the test checks each step for q; for q/p, whose middle steps are closer, the end points.
 TEST(Golden, PeakStrengthRisesWithFriction) {
   const auto& runs = sweep();
   for (const SweepRun& r : runs)
