@@ -70,7 +70,8 @@ class Run:
         self.crushable = crushable if crushable is not None else self.spec_breakable()
         header, rows = read_csv(os.path.join(folder, "history.csv"))
         self.stages = [r[header.index("stage")] for r in rows]
-        self.all = {h: np.array([float(r[k]) for r in rows]) for k, h in enumerate(header) if h != "stage"}
+        # An empty field (a quantity that does not apply, or the ledger off) is NaN.
+        self.all = {h: np.array([float(r[k] or "nan") for r in rows]) for k, h in enumerate(header) if h != "stage"}
         keep = np.array([s == "shear" for s in self.stages], dtype=bool)
         self.c = {h: v[keep] for h, v in self.all.items()}
         self.psd = read_psd(os.path.join(folder, "psd.csv"))

@@ -93,8 +93,8 @@ def read_history(path):
             if name == "stage":
                 stages.append(value)
             else:
-                try:
-                    cols[name].append(float(value))
+                try:  # an empty field: a quantity that does not apply (or the ledger off)
+                    cols[name].append(float(value) if value != "" else float("nan"))
                 except ValueError:
                     raise RunError(f"{path}:{line}: column {name}: '{value}' is not a number")
     return stages, cols

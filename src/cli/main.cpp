@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -65,7 +66,8 @@ std::string json_string(const std::string& text) {
   return out + "\"";
 }
 
-// A JSON number to 17 digits, or null where the quantity was not computed (ledger off).
+// A JSON number to 17 digits, or null where the quantity was not computed (ledger off) or does
+// not apply (a breakage index without bonds).
 std::string number_or_null(bool known, double x) {
   if (!known) return "null";
   std::ostringstream o;
@@ -186,8 +188,9 @@ std::string summary_json(const SceneSpec& spec, const std::string& hash, const S
       << ", \"seconds\": " << r.seconds << ", \"bonds_intact_at_start\": " << r.bonds_intact_at_start
       << ", \"bonds_broken\": " << r.bonds_broken << ", \"bonds_overstressed_at_end\": " << r.bonds_overstressed << ", \"final\": {\"axial_strain\": " << r.last.axial_strain
       << ", \"volumetric_strain\": " << r.last.volumetric_strain << ", \"q\": " << r.last.q << ", \"p\": " << r.last.p
-      << ", \"bond_broken_ratio\": " << r.last.bond_broken_ratio << ", \"breakage_index\": " << r.last.breakage_index
-      << ", \"breakage_index_hardin\": " << r.last.breakage_index_hardin
+      << ", \"bond_broken_ratio\": " << number_or_null(!std::isnan(r.last.bond_broken_ratio), r.last.bond_broken_ratio)
+      << ", \"breakage_index\": " << number_or_null(!std::isnan(r.last.breakage_index), r.last.breakage_index)
+      << ", \"breakage_index_hardin\": " << number_or_null(!std::isnan(r.last.breakage_index_hardin), r.last.breakage_index_hardin)
       << ", \"energy_residual\": " << number_or_null(r.last.E.on, r.last.E.residual())
       << ", \"E_boundary\": " << number_or_null(r.last.E.on, r.last.E.boundary) << "}}";
   }

@@ -1,6 +1,7 @@
 #include "io/run_output.hpp"
 
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
@@ -96,14 +97,23 @@ void RunOutput::check_psd() {
   if (!psd_) throw std::runtime_error("cannot write " + dir_ + "/psd.csv (disk full or folder not writable?)");
 }
 
+namespace {
+// A breakage index as a CSV field: %.17g, or empty where it does not apply (NaN).
+void index_field(std::FILE* f, double x) {
+  if (std::isnan(x)) std::fputc(',', f);
+  else std::fprintf(f, "%.17g,", x);
+}
+}  // namespace
+
 void RunOutput::history_row(const Row& r) {
   const EnergyLedger& E = r.E;
-  std::fprintf(history_,
-               "%lld,%.17g,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%lld,%.17g,%.17g,%.17g,%lld,",
+  std::fprintf(history_, "%lld,%.17g,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%lld,",
                (long long)r.step, r.time, r.stage.c_str(), r.axial_strain, r.volumetric_strain,
-               r.sigma_1, r.sigma_3, r.q, r.p, r.stress_ratio, (long long)r.bonds_intact,
-               r.bond_broken_ratio, r.breakage_index, r.breakage_index_hardin,
-               (long long)r.fragments);
+               r.sigma_1, r.sigma_3, r.q, r.p, r.stress_ratio, (long long)r.bonds_intact);
+  index_field(history_, r.bond_broken_ratio);
+  index_field(history_, r.breakage_index);
+  index_field(history_, r.breakage_index_hardin);
+  std::fprintf(history_, "%lld,", (long long)r.fragments);
   if (E.on)
     std::fprintf(history_, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
                  E.boundary, E.body, E.strain - E.strain0, E.bond - E.bond0, E.friction,

@@ -140,6 +140,9 @@ struct OutputSpec {
   std::int64_t checkpoint_every = 0;     // steps
   double checkpoint_minutes = 0.0;       // minutes of wall time
   bool energy = true;                    // book the energy ledger (SPEC 7); false: columns empty
+  // m, d_u of the relative breakage index B_r: the finest size that counts (Hardin's 74 um).
+  // B_r is reported only where it is defined: bonds to break and an initial PSD coarser than d_u.
+  double hardin_lower_size = 74e-6;
 };
 
 struct SceneSpec {

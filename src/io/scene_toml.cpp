@@ -436,7 +436,7 @@ class SceneReader {
   void read_output(const toml::table* t) {
     if (!t) return;
     const Section s(*t, file_, {"history_every", "frames_every", "frames_every_strain", "psd_at_strain",
-                                "checkpoint_every", "checkpoint_minutes", "energy"}, "output");
+                                "checkpoint_every", "checkpoint_minutes", "energy", "hardin_lower_size"}, "output");
     OutputSpec& o = spec_.output;
     o.history_every = s.integer("history_every", 1, INT64_MAX, o.history_every);
     o.frames_every = s.integer("frames_every", 0, INT64_MAX, o.frames_every);
@@ -449,6 +449,7 @@ class SceneReader {
     o.checkpoint_every = s.integer("checkpoint_every", 0, INT64_MAX, o.checkpoint_every);
     o.checkpoint_minutes = s.number("checkpoint_minutes", kNonNegative, o.checkpoint_minutes);
     o.energy = s.boolean("energy", o.energy);
+    o.hardin_lower_size = s.number("hardin_lower_size", kPositive, o.hardin_lower_size);
   }
 
   const std::string& file_;

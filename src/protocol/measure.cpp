@@ -1,5 +1,8 @@
 #include "protocol/measure.hpp"
 
+#include <algorithm>
+#include <limits>
+
 #include "breakage/psd.hpp"
 #include "engine/scene_build.hpp"
 
@@ -53,7 +56,7 @@ Fragments scene_fragments(const Scene& s) {
 }
 
 Row measure(Simulation& sim, const std::string& stage, const StageReference& ref,
-            const Fragments& now) {
+            const Fragments& now, double du) {
   if (sim.ledger.on) refresh_stored_energy(sim);
   const Scene& s = sim.scene;
   Row row;
@@ -72,11 +75,18 @@ Row measure(Simulation& sim, const std::string& stage, const StageReference& ref
     row.stress_ratio = row.p != 0.0 ? row.q / row.p : 0.0;
   }
   row.bonds_intact = count_intact(s);
-  row.bond_broken_ratio = bond_broken_ratio(ref.bonds_intact0 - row.bonds_intact, ref.bonds_intact0);
-  if (!ref.fragments0.empty()) {
-    row.breakage_index = breakage_index_linear(ref.fragments0, now.list);
-    row.breakage_index_hardin = breakage_index_hardin(ref.fragments0, now.list);
-  }
+  constexpr double none = std::numeric_limits<double>::quiet_NaN();
+  row.bond_broken_ratio = ref.bonds_intact0 > 0
+                              ? bond_broken_ratio(ref.bonds_intact0 - row.bonds_intact, ref.bonds_intact0)
+                              : none;
+  // B_r needs agglomerates that can break and an initial PSD coarser than d_u (its two forms
+  // divide by mean(D0) - d_u and by Hardin's initial breakage potential).
+  const bool breakable = !s.bonds.empty() && !ref.fragments0.empty();
+  row.breakage_index = breakable && mass_mean_size(ref.fragments0) > du
+                           ? breakage_index_linear(ref.fragments0, now.list, du) : none;
+  const bool coarser = breakable && std::any_of(ref.fragments0.begin(), ref.fragments0.end(),
+                                                [du](const Fragment& f) { return f.D > du; });
+  row.breakage_index_hardin = coarser ? breakage_index_hardin(ref.fragments0, now.list, du) : none;
   row.fragments = std::int64_t(now.list.size());
   row.E = sim.ledger;
   return row;

@@ -34,6 +34,8 @@ struct Row {
   double axial_strain = 0, volumetric_strain = 0;
   double sigma_1 = 0, sigma_3 = 0, q = 0, p = 0, stress_ratio = 0;
   std::int64_t bonds_intact = 0;
+  // NaN (an empty field) where the index does not apply: no bond intact at the stage start
+  // (B_b), no bond or an initial PSD not coarser than d_u (B_r).
   double bond_broken_ratio = 0, breakage_index = 0, breakage_index_hardin = 0;
   std::int64_t fragments = 0;
   EnergyLedger E;
@@ -44,7 +46,8 @@ std::int64_t count_intact(const Scene& s);
 std::int64_t count_overstressed(const Scene& s);
 Fragments scene_fragments(const Scene& s);
 // A history row, called after advance(): it reports step n, whose forces were just applied.
+// du: m, the lower size of B_r.
 Row measure(Simulation& sim, const std::string& stage, const StageReference& ref,
-            const Fragments& now);
+            const Fragments& now, double du);
 
 }  // namespace crumble

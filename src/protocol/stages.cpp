@@ -66,7 +66,7 @@ struct StageRunner {
     if (row_due || psd_due || frame_due) {
       const Fragments now = scene_fragments(sim.scene);
       if (row_due) {
-        p.last = measure(sim, st.name, p.ref, now);
+        p.last = measure(sim, st.name, p.ref, now, out.hardin_lower_size);
         if (hooks.row) hooks.row(sim, p.last);
       }
       while (psd_due && p.next_psd < out.psd_at_strain.size() && reached >= out.psd_at_strain[p.next_psd]) {
@@ -84,7 +84,7 @@ struct StageRunner {
       // for the step it stopped at is not kept twice.
       if (hooks.checkpoint) hooks.checkpoint(sim, p, true, seconds());
       if (!final_row) {  // leave a row for the step it stopped at
-        p.last = measure(sim, st.name, p.ref, scene_fragments(sim.scene));
+        p.last = measure(sim, st.name, p.ref, scene_fragments(sim.scene), spec.output.hardin_lower_size);
         if (hooks.row) hooks.row(sim, p.last);
       }
       throw Interrupted("interrupted in stage '" + st.name + "' after step " +

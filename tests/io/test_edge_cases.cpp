@@ -176,6 +176,63 @@ TEST(EdgeCases, StageLocalDampingActsForItsStageOnly) {
                SceneError);
 }
 
+// A reported quantity never stops a run: a fine powder (unbonded balls of 20 um radius, below
+// Hardin's 74 um) runs, and its B_b and B_r, which do not apply, are NaN (empty fields).
+TEST(EdgeCases, BreakageIndicesThatDoNotApplyAreEmptyNotFatal) {
+  const Lines powder = {"[[material]]", "name = \"glass\"", "density = 2600.0", "kn = 1.0e3", "ks = 1.0e3",
+                        "friction = 0.3"};
+  const Lines l = join({{"[run]", "dt = 1.0e-6", "gravity = [0.0, 0.0, -9.81]"}, powder,
+                        ball("[0.0, 0.0, 1.0e-4]", "2.0e-5"), ball("[0.0, 0.0, 2.0e-4]", "2.0e-5"),
+                        {"[[stage]]", "name = \"settle\"", "kind = \"free\"", "steps = 300",
+                         "[output]", "history_every = 100"}});
+  const SceneSpec spec = read_scene_text(text_of(l), "powder.toml");
+  Simulation sim = build_simulation(spec);
+  std::vector<Row> rows;
+  RunHooks hooks;
+  hooks.row = [&](const Simulation&, const Row& r) { rows.push_back(r); };
+  run_stages(sim, spec, hooks);
+  ASSERT_EQ(rows.size(), 3u);
+  for (const Row& r : rows) {
+    EXPECT_TRUE(std::isnan(r.bond_broken_ratio));
+    EXPECT_TRUE(std::isnan(r.breakage_index));
+    EXPECT_TRUE(std::isnan(r.breakage_index_hardin));
+  }
+}
+
+// [output] hardin_lower_size is B_r's d_u: a bonded specimen has B_r at the default 74 um and
+// none where d_u exceeds every initial fragment (1 m), where B_b, which does not use d_u, stays.
+TEST(EdgeCases, HardinLowerSizeIsAScenesKey) {
+  auto last_row = [](double du) {
+    SceneSpec spec = test::small_specimen_spec(4, 0.03 * std::cbrt(4.0 / 562.0), true);
+    StageSpec st;
+    st.name = "settle";
+    st.steps = 50;
+    spec.stages = {st};
+    spec.output.history_every = 50;
+    spec.output.hardin_lower_size = du;
+    Simulation sim = build_simulation(spec);
+    Row last;
+    RunHooks hooks;
+    hooks.row = [&](const Simulation&, const Row& r) { last = r; };
+    run_stages(sim, spec, hooks);
+    return last;
+  };
+  const Row at_74um = last_row(74e-6), at_1m = last_row(1.0);
+  EXPECT_FALSE(std::isnan(at_74um.breakage_index));
+  EXPECT_FALSE(std::isnan(at_74um.breakage_index_hardin));
+  EXPECT_TRUE(std::isnan(at_1m.breakage_index));
+  EXPECT_TRUE(std::isnan(at_1m.breakage_index_hardin));
+  EXPECT_EQ(at_1m.bond_broken_ratio, at_74um.bond_broken_ratio);
+  const Lines zero = join({{"[run]", "dt = 1.0e-4"}, kMaterial, ball("[0.0, 0.0, 0.5]"), kStage,
+                           {"[output]", "hardin_lower_size = 0.0"}});
+  try {
+    read_scene_text(text_of(zero), "t.toml");
+    ADD_FAILURE() << "hardin_lower_size = 0 accepted";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("hardin_lower_size"), std::string::npos) << e.what();
+  }
+}
+
 // With no contact, dt_crit is the ball's own (SPEC 1): min(sqrt(m / kn), sqrt(I / (ks r^2)))
 // with I = 2/5 m r^2, and dt = dt_safety dt_crit. Without gravity the ball stays where it is.
 TEST(EdgeCases, SingleBallTimeStepFromItsOwnStiffness) {
