@@ -281,6 +281,8 @@ int cmd_run(const std::string& path, std::string out_dir, const std::vector<std:
     write_text(out_dir, "history.csv", pre.history);
     write_text(out_dir, "breaks.csv", pre.breaks);
     write_text(out_dir, "psd.csv", pre.psd);
+    // A version 2 prepared state has no walls.csv: the run's starts with its own rows.
+    write_text(out_dir, "walls.csv", pre.walls.empty() ? walls_header(sim.scene.walls) + "\n" : pre.walls);
     OutputCursor cursor;
     cursor.history_bytes = std::int64_t(pre.history.size());
     cursor.breaks_bytes = std::int64_t(pre.breaks.size());
@@ -294,13 +296,14 @@ int cmd_run(const std::string& path, std::string out_dir, const std::vector<std:
     BuildReport rep;
     sim = build_simulation(spec, &rep);
     print_plan(spec, sim, rep);
-    out.emplace(out_dir);
+    out.emplace(out_dir, sim.scene.walls);
     std::filesystem::remove(checkpoint_path(out_dir));  // a checkpoint of an earlier run here is stale
   }
 
   RunHooks hooks;
   hooks.row = [&](const Simulation& s, const Row& r) {
     out->history_row(r);
+    out->walls_row(s.scene, r);
     out->new_breaks(s);
   };
   hooks.psd = [&](const Simulation&, double strain, const Fragments& f) { out->psd_snapshot(strain, f); };
@@ -348,6 +351,7 @@ int cmd_run(const std::string& path, std::string out_dir, const std::vector<std:
     pre.history = file_text(out_dir + "/history.csv").substr(0, std::size_t(cursor.history_bytes));
     pre.breaks = file_text(out_dir + "/breaks.csv").substr(0, std::size_t(cursor.breaks_bytes));
     pre.psd = file_text(out_dir + "/psd.csv").substr(0, std::size_t(cursor.psd_bytes));
+    pre.walls = file_text(out_dir + "/walls.csv");  // every row written and flushed, as history's
     const std::string bytes = checkpoint_bytes(hash, CRUMBLE_COMMIT, s, next, cursor, saved);
     write_file_atomically(prepared_path(out_dir), bytes);
     origin.prepared_file = prepared_path(out_dir);

@@ -207,7 +207,10 @@ std::string checkpoint_bytes(const std::string& scene_hash, const std::string& c
   visit_progress(w, progress);
   visit_cursor(w, cursor);
   w(extras.prepared.has_value());
-  if (extras.prepared) visit_prepared(w, *extras.prepared);
+  if (extras.prepared) {
+    visit_prepared(w, *extras.prepared);
+    w(extras.prepared->walls);
+  }
   std::string out(kMagic, sizeof kMagic);
   const std::uint32_t version = kCheckpointVersion;
   const std::uint64_t length = w.buf.size();
@@ -226,7 +229,7 @@ Checkpoint parse_checkpoint(const std::string& bytes, const std::string& source)
   std::uint64_t length;
   std::memcpy(&version, bytes.data() + 8, 4);
   std::memcpy(&length, bytes.data() + 12, 8);
-  if (version != 1 && version != kCheckpointVersion)
+  if (version < 1 || version > kCheckpointVersion)
     throw CheckpointError(source + ": checkpoint format version " + std::to_string(version) +
                           ", this crumble reads versions 1 to " + std::to_string(kCheckpointVersion) +
                           "; resume it with the crumble that wrote it");
@@ -254,7 +257,10 @@ Checkpoint parse_checkpoint(const std::string& bytes, const std::string& source)
   if (version >= 2) {
     bool prepared;
     r(prepared);
-    if (prepared) visit_prepared(r, c.extras.prepared.emplace());
+    if (prepared) {
+      visit_prepared(r, c.extras.prepared.emplace());
+      if (version >= 3) r(c.extras.prepared->walls);
+    }
   }
   if (r.pos != r.end) throw CheckpointError(source + ": malformed payload (bytes left over)");
   if (step != c.sim.scene.step) throw CheckpointError(source + ": malformed payload (step mismatch)");

@@ -21,8 +21,9 @@
 //   u64       FNV-1a 64 of the payload
 // The payload starts with the scene hash (scene file + --set overrides), the crumble commit
 // and the step; version 2 then has the run's origin (CheckpointExtras: the prepared state it
-// started from, the stage it prepares) and, after the cursor, the optional prepared section.
-// Version 1 files (no extras) are still read. A checkpoint is written to DIR/checkpoint.bin.tmp, flushed to disk (fsync) and
+// started from, the stage it prepares) and, after the cursor, the optional prepared section,
+// which from version 3 ends with walls.csv. Version 1 files (no extras) and version 2 files (a
+// prepared section without walls.csv) are still read. A checkpoint is written to DIR/checkpoint.bin.tmp, flushed to disk (fsync) and
 // renamed over DIR/checkpoint.bin, so a kill at any moment leaves the previous one intact.
 #pragma once
 #include <cstdint>
@@ -36,7 +37,7 @@
 
 namespace crumble {
 
-inline constexpr std::uint32_t kCheckpointVersion = 2;
+inline constexpr std::uint32_t kCheckpointVersion = 3;
 
 // A checkpoint that cannot be used: truncated, corrupted, from another format or scene.
 struct CheckpointError : std::runtime_error { using std::runtime_error::runtime_error; };
@@ -50,11 +51,12 @@ struct OutputCursor {
 
 // What a prepared specimen holds besides the state: the stage it was saved after, the scene's
 // keys that acted up to then (one "key = value" line each, io/prepared.hpp), and the contents
-// of history.csv, breaks.csv and psd.csv at that point, which a run started from it continues.
+// of history.csv, breaks.csv, psd.csv and walls.csv at that point, which a run started from it
+// continues (walls empty in a version 2 file: the run's walls.csv then starts at its own rows).
 struct PreparedSection {
   std::string after_stage;
   std::vector<std::string> keys;
-  std::string history, breaks, psd;
+  std::string history, breaks, psd, walls;
 };
 
 // The prepared state a run started from (empty hash: it started from the scene).

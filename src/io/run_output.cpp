@@ -26,11 +26,23 @@ std::FILE* open_file(const std::string& path, const char* mode) {
 
 }  // namespace
 
-RunOutput::RunOutput(const std::string& dir) : dir_(dir) {
+std::string walls_header(const std::vector<Wall>& walls) {
+  std::string h = "step,time";
+  for (std::size_t k = 0; k < walls.size(); ++k) {
+    const std::string name = walls[k].name.empty() ? "wall" + std::to_string(k) : walls[k].name;
+    h += "," + name + "_d," + name + "_Fn," + name + "_Ft";
+  }
+  return h;
+}
+
+RunOutput::RunOutput(const std::string& dir, const std::vector<Wall>& walls) : dir_(dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error("cannot create output folder " + dir + ": " + ec.message());
   history_ = open_file(dir + "/history.csv", "w");
+  walls_ = open_file(dir + "/walls.csv", "w");
+  std::fprintf(walls_, "%s\n", walls_header(walls).c_str());
+  check(walls_, "walls.csv");
   breaks_ = open_file(dir + "/breaks.csv", "w");
   psd_.open(dir + "/psd.csv");
   if (!psd_) throw std::runtime_error("cannot open " + dir + "/psd.csv for writing");
@@ -58,10 +70,40 @@ std::FILE* reopen_at(const std::string& path, std::int64_t bytes) {
 
 std::int64_t position(std::FILE* f) { return std::int64_t(std::ftell(f)); }
 
+// Line ends in the first `limit` bytes of `path`.
+std::int64_t lines_in(const std::string& path, std::int64_t limit) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return 0;
+  std::int64_t lines = 0;
+  for (std::int64_t b = 0; b < limit; ++b) {
+    const int c = std::fgetc(f);
+    if (c == EOF) break;
+    lines += c == '\n';
+  }
+  std::fclose(f);
+  return lines;
+}
+
+// Bytes of `path` up to and including its first `lines` line ends (the whole file if shorter).
+std::int64_t bytes_of_lines(const std::string& path, std::int64_t lines) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return 0;
+  std::int64_t bytes = 0;
+  for (int c; lines > 0 && (c = std::fgetc(f)) != EOF;) {
+    ++bytes;
+    if (c == '\n') --lines;
+  }
+  std::fclose(f);
+  return bytes;
+}
+
 }  // namespace
 
 RunOutput::RunOutput(const std::string& dir, const OutputCursor& c) : dir_(dir) {
   history_ = reopen_at(dir + "/history.csv", c.history_bytes);
+  const std::string walls = dir + "/walls.csv";
+  if (std::filesystem::exists(walls))  // its header and one row per history row kept
+    walls_ = reopen_at(walls, bytes_of_lines(walls, lines_in(dir + "/history.csv", c.history_bytes)));
   breaks_ = reopen_at(dir + "/breaks.csv", c.breaks_bytes);
   std::fclose(reopen_at(dir + "/psd.csv", c.psd_bytes));
   psd_.open(dir + "/psd.csv", std::ios::app);
@@ -82,7 +124,7 @@ OutputCursor RunOutput::cursor() {
 }
 
 RunOutput::~RunOutput() {
-  for (std::FILE* f : {history_, breaks_})
+  for (std::FILE* f : {history_, breaks_, walls_})
     if (f) std::fclose(f);
 }
 
@@ -104,6 +146,19 @@ void index_field(std::FILE* f, double x) {
   else std::fprintf(f, "%.17g,", x);
 }
 }  // namespace
+
+void RunOutput::walls_row(const Scene& s, const Row& r) {
+  if (!walls_) return;
+  std::fprintf(walls_, "%lld,%.17g", (long long)r.step, r.time);
+  for (const Wall& W : s.walls) {
+    // The row reports step n, after advance moved the walls on: back by one step (box_stress).
+    const double d = W.normal.dot(W.point - s.dt * W.velocity_prev);
+    const double Fn = W.force.dot(W.normal);
+    std::fprintf(walls_, ",%.17g,%.17g,%.17g", d, Fn, (W.force - Fn * W.normal).norm());
+  }
+  std::fputc('\n', walls_);
+  check(walls_, "walls.csv");
+}
 
 void RunOutput::history_row(const Row& r) {
   const EnergyLedger& E = r.E;

@@ -33,7 +33,7 @@ hash=$(sed -n 's/.*"prepared": {"file": "[^"]*", "hash": "\([0-9a-f]*\)".*/\1/p'
 # Shearing from it, with another friction, twice: once straight, once stopped and resumed.
 "$crumble" run "$scene" --out "$work/from" --from "$work/prep/prepared.bin" --set stage.shear.friction=0.3 \
   > "$work/from.log" 2>&1 || fail "run from the prepared state failed: $(tail -2 "$work/from.log")"
-for f in history.csv breaks.csv psd.csv final.csv; do
+for f in history.csv walls.csv breaks.csv psd.csv final.csv; do
   cmp -s "$work/straight/$f" "$work/from/$f" || fail "$f of the run from the prepared state differs from the straight run"
 done
 [ "$(field "$work/from" state_hash)" = "$(field "$work/straight" state_hash)" ] || fail "state hash differs"

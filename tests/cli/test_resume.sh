@@ -14,6 +14,15 @@ state_hash() { sed -n 's/.*"state_hash": "\([0-9a-f]*\)".*/\1/p' "$1/summary.jso
 "$crumble" run "$scene" --out "$work/straight" > "$work/straight.log" 2>&1 || fail "straight run failed"
 want=$(state_hash "$work/straight")
 [ -n "$want" ] || fail "no state hash in the straight run's summary"
+# walls.csv has one row per history row, and history's sigma_1 is the mean normal force of the
+# two platens (z-, z+) over the box section (Lx = -d(x+) - d(x-), the planes n.x = d), to
+# rounding (1e-9 relative: the two files print 17 digits of the same doubles).
+paste -d, "$work/straight/history.csv" "$work/straight/walls.csv" | awk -F, '
+  NR == 1 { if ($27 != "step" || $42 != "z-_Fn" || $45 != "z+_Fn") bad = "walls.csv header " $27 " " $42 " " $45; next }
+  { if ($1 != $27) bad = "row " NR ": step " $1 " against " $27
+    s1 = 0.5 * ($42 + $45) / ((-$32 - $29) * (-$38 - $35)); d = s1 - $6; if (d < 0) d = -d
+    if (d > 1e-9 * ($6 < 0 ? -$6 : $6) + 1e-6) bad = "row " NR ": sigma_1 " $6 " against " s1 " from walls.csv" }
+  END { if (bad != "") { print bad; exit 1 } }' > "$work/walls.check" || fail "walls.csv: $(cat "$work/walls.check")"
 
 # Starts (or resumes) the run in $work/killed, waits until it has written a checkpoint newer
 # than the start plus $1 seconds, then kills it with SIGKILL.
@@ -39,7 +48,7 @@ run_and_kill 3
 "$crumble" run "$scene" --resume "$work/killed" >> "$work/killed.log" 2>&1 || fail "resume failed: $(tail -3 "$work/killed.log")"
 [ "$(state_hash "$work/killed")" = "$want" ] || fail "resumed state hash $(state_hash "$work/killed") != $want"
 grep -q '"resumed_from_step": [0-9]' "$work/killed/summary.json" || fail "summary does not say where it resumed"
-for f in history.csv breaks.csv psd.csv final.csv frames.pvd walls.pvd; do
+for f in history.csv walls.csv breaks.csv psd.csv final.csv frames.pvd walls.pvd; do
   cmp -s "$work/straight/$f" "$work/killed/$f" || fail "$f differs after kill -9 and resume"
 done
 [ "$(wc -l < "$work/straight/breaks.csv")" -gt 1 ] || fail "no bond broke: the test must crush"

@@ -148,7 +148,7 @@ TEST(Skips, LedgerOffWritesEmptyEnergyColumns) {
   const std::string dir = std::string(CRUMBLE_BINARY_DIR) + "/test_skips_out";
   std::filesystem::remove_all(dir);
   {
-    RunOutput out(dir);
+    RunOutput out(dir, std::vector<Wall>{});
     Row r;
     r.stage = "s";
     r.E.on = false;
