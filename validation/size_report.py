@@ -1,0 +1,135 @@
+#!/usr/bin/python3
+"""How large must a specimen be? Compares the paper's case (400 kPa, mu 0.4) on smaller cubes
+(validation/size_study.sh) with the full 562-agglomerate specimen.
+
+    /usr/bin/python3 validation/size_report.py SIZE_RUNS_DIR FULL_CASE_DIR [--out validation/size_study]
+
+SIZE_RUNS_DIR holds n<N>_seed<S> folders (validation/size_study.sh); FULL_CASE_DIR is the full
+specimen's case (a validation/run_matrix.sh case folder, or its copy under validation/paper_matrix).
+Completed runs are copied to OUT/<run>/ (summary.json, psd.csv, history.csv.gz, breaks.csv.gz);
+OUT/README.md gets the criterion, a table and OUT/size_curves.png (q, eps_v and B_b against axial
+strain, each size's seeds as a band around their mean).
+
+The criterion, fixed before any size was compared: a size "stays within 10%" of the full
+specimen when, for each of q (its running mean over +-0.25% axial strain), eps_v and B_b, the
+mean over its seeds differs from the full specimen's curve by at most 10% of that curve's largest
+magnitude, at every 1% of axial strain from 1% to 20% (or to the shorter run's end). The answer
+is the smallest size that does.
+"""
+import argparse
+import os
+import re
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import collect_matrix  # noqa: E402
+import report  # noqa: E402
+
+NAME_RE = re.compile(r"^n(?P<n>\d+)_seed(?P<seed>\d+)$")
+TOLERANCE = 0.10
+GRID = np.arange(0.01, 0.20 + 1e-9, 0.01)
+FULL = 562
+COLUMNS = (("q", "q (kPa)", 1e-3), ("volumetric_strain", "eps_v (%)", 100.0), ("bond_broken_ratio", "B_b (%)", 100.0))
+
+
+def curve(run, col):
+    y = report.smooth(run, col) if col == "q" else run.c[col]
+    return run.c["axial_strain"], y
+
+
+def on_grid(run, col, grid):
+    x, y = curve(run, col)
+    return np.interp(grid, x, y)
+
+
+def judge(size_runs, full):
+    """{N: (seed count, {col: worst deviation / scale}, peak q mean, peak q spread)}"""
+    top = report.end(full, "axial_strain") + 5e-4
+    out = {}
+    for n, runs in sorted(size_runs.items()):
+        reach = min(top, min(report.end(r, "axial_strain") for r in runs) + 5e-4)
+        grid = GRID[GRID <= reach]
+        worst = {}
+        for col, _, _ in COLUMNS:
+            ref = on_grid(full, col, grid)
+            scale = float(np.max(np.abs(curve(full, col)[1])))
+            mean = np.mean([on_grid(r, col, grid) for r in runs], axis=0)
+            worst[col] = float(np.max(np.abs(mean - ref)) / scale) if scale > 0 else float("nan")
+        peaks = [float(np.max(report.smooth(r, "q"))) for r in runs]
+        out[n] = (len(runs), worst, float(np.mean(peaks)), float(np.max(peaks) - np.min(peaks)))
+    return out
+
+
+def plot(size_runs, full, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.2))
+    grid = np.linspace(0.0, report.end(full, "axial_strain"), 400)
+    for ax, (col, label, unit) in zip(axes, COLUMNS):
+        for n, runs in sorted(size_runs.items()):
+            ys = np.array([on_grid(r, col, grid) for r in runs]) * unit
+            line, = ax.plot(100 * grid, ys.mean(axis=0), label=f"{n} agglomerates ({len(runs)} seed{'s' * (len(runs) > 1)})")
+            if len(runs) > 1:
+                ax.fill_between(100 * grid, ys.min(axis=0), ys.max(axis=0), color=line.get_color(), alpha=0.2)
+        ax.plot(100 * grid, on_grid(full, col, grid) * unit, "k", lw=2, label=f"{FULL} (full)")
+        ax.set_xlabel("axial strain (%)")
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=8)
+    fig.suptitle("400 kPa, mu 0.4: specimen size against the full specimen (bands: range over seeds)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("size_runs")
+    p.add_argument("full_case")
+    p.add_argument("--out", default=os.path.join(report.REPO, "validation", "size_study"))
+    a = p.parse_args(argv)
+    os.makedirs(a.out, exist_ok=True)
+    for name in sorted(os.listdir(a.size_runs)):
+        src = os.path.join(a.size_runs, name)
+        if NAME_RE.match(name) and os.path.isdir(src) and collect_matrix.finished(src):
+            collect_matrix.copy_case(src, os.path.join(a.out, name))
+    size_runs = {}
+    for name in sorted(os.listdir(a.out)):
+        m = NAME_RE.match(name)
+        if m:
+            run = report.Run(os.path.join(a.out, name), 0.4, 400e3, True, {})
+            if run.completed:
+                size_runs.setdefault(int(m["n"]), []).append(run)
+    full = report.Run(os.path.abspath(a.full_case), 0.4, 400e3, True, {})
+    if not full.completed:
+        p.error(f"{a.full_case} is not a completed case")
+    if not size_runs:
+        p.error(f"no completed n<N>_seed<S> run in {a.size_runs} or {a.out}")
+    verdicts = judge(size_runs, full)
+    plot(size_runs, full, os.path.join(a.out, "size_curves.png"))
+    full_peak = float(np.max(report.smooth(full, "q")))
+    lines = ["# How large must a specimen be?", "",
+             __doc__.split("\n\n", 2)[2].strip().replace("\n", " "), "",
+             f"Made by `validation/size_report.py` from the runs of `validation/size_study.sh` and the full "
+             f"specimen's case `{os.path.basename(os.path.normpath(a.full_case))}` (peak q {full_peak / 1e3:.0f} kPa).", "",
+             "| agglomerates | seeds | peak q (kPa), seed mean | peak q spread over seeds (kPa) | worst q deviation | "
+             "worst eps_v deviation | worst B_b deviation | within 10% |", "|---|---|---|---|---|---|---|---|"]
+    smallest = None
+    for n, (count, worst, peak, spread) in verdicts.items():
+        ok = all(v <= TOLERANCE for v in worst.values())
+        if ok and smallest is None:
+            smallest = n
+        lines.append(f"| {n} | {count} | {peak / 1e3:.0f} | {spread / 1e3:.0f} | " + " | ".join(
+            f"{100 * worst[c]:.1f}%" for c, _, _ in COLUMNS) + f" | {'yes' if ok else 'no'} |")
+    lines += ["", f"Smallest size within 10%: {smallest if smallest else 'none of those run'}.", "",
+              "![size curves](size_curves.png)", ""]
+    with open(os.path.join(a.out, "README.md"), "w") as f:
+        f.write("\n".join(lines))
+    print(os.path.join(a.out, "README.md"))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
