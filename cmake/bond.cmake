@@ -1,4 +1,4 @@
-# bond: the parallel-bond kernel (SPEC 3, src/physics/bond_parallel.hpp, header-only because
+# bond: the parallel-bond kernel (MODEL section 3, src/physics/bond_parallel.hpp, header-only because
 # the engine calls it per bond per step) and its property tests.
 add_library(crumble_bond INTERFACE)
 target_link_libraries(crumble_bond INTERFACE crumble_core)

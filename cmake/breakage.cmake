@@ -1,5 +1,5 @@
 # breakage: fragments (connected components of the intact-bond graph, Boost.Graph), the mass
-# PSD and the breakage indices of SPEC section 6 (paper Eqs. 1-3).
+# PSD and the breakage indices of MODEL section 6 (paper Eqs. 1-3).
 add_library(crumble_breakage STATIC
   src/breakage/fragments.cpp
   src/breakage/psd.cpp)

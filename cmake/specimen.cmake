@@ -1,4 +1,4 @@
-# specimen: the paper's specimen (SPEC 4): HCP agglomerate template, seeded random helpers,
+# specimen: the paper's specimen (MODEL section 4): HCP agglomerate template, seeded random helpers,
 # exo-sphere packing by radius expansion, replacement by agglomerates with bonds.
 add_library(crumble_specimen STATIC
   ${PROJECT_SOURCE_DIR}/src/specimen/hcp_template.cpp

@@ -1,4 +1,4 @@
-# Run time against error (issue 7): validation/pareto/pareto.cpp, a harness (not a ctest test)
+# Run time against error: validation/pareto/pareto.cpp, a harness (not a ctest test)
 # that shears one isotropic state of scenes/small_triaxial.toml once per knob setting; plot.py
 # turns its files into validation/pareto/results.csv, pareto.png and the README's table.
 add_executable(pareto validation/pareto/pareto.cpp)

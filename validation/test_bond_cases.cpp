@@ -1,4 +1,4 @@
-// Validation cases of the parallel bond (SPEC 3) run through the whole engine: build_simulation
+// Validation cases of the parallel bond (MODEL section 3) run through the whole engine: build_simulation
 // and step(), leapfrog, damping and the ledger included (validation/README_bonds.md has the
 // table). Expected values are derived here from the bond model; none is taken from a run.
 //
@@ -104,7 +104,7 @@ TEST(BondCases, TensilePairFromScene) {
   // The bond centre is taken at x(n); the positions read here are x(n + 1), V dt further.
   EXPECT_NEAR(b.position.x(), 0.5 * (sim.scene.x[0].x() + sim.scene.x[1].x()), V * dt);
 
-  // Ledger (SPEC 7), restarted after step 0 so the prescribed ball's constant kinetic energy
+  // Ledger (MODEL section 7), restarted after step 0 so the prescribed ball's constant kinetic energy
   // cancels. Up to step n-1 the trapezoidal work of the holding agent equals the bond energy
   // exactly (linear spring); the break step books 1/2 (Fbn(n-1) + 0) V dt of work and the bond
   // releases its energy at the middle of that step, so the balance closes to rounding.
@@ -201,7 +201,7 @@ TEST(BondCases, PureBendingCounterRotation) {
 // point now slides: w1 x (xc - x1) = -W r y-hat, so |Fbs| = ks_bar A r Theta next to
 // |Mbs| = kn_bar I Theta, i.e. tau = ks_bar r Theta and sigma = kn_bar Rb Theta. With r = 2 Rb
 // and ks_bar = kn_bar shear wins: break in shear at Theta_s = tau_c / (ks_bar r) = 0.05 rad,
-// with sigma = kn_bar Rb Theta_s = 5e7 Pa. The arms w x (xc - x) of SPEC 2 decide the mode.
+// with sigma = kn_bar Rb Theta_s = 5e7 Pa. The arms w x (xc - x) of MODEL (13) decide the mode.
 TEST(BondCases, OwnCentreSpinBreaksInShear) {
   const double W = 200.0, dt = 1.0e-8;
   Simulation sim = build_simulation(prescribed_pair({0, 0, 0}, {0, 0, 0}, {0, 0, W}));
@@ -250,7 +250,7 @@ TEST(BondCases, PureTwist) {
 
 // Case 2: a bonded chain as a cantilever. N balls of radius r along x at pitch p = 2r + g0
 // (g0 = 1e-6 r: a gap, so that no linear contact ever acts and the bonds alone carry the load;
-// SPEC 3 lets a bond act across a gap), unbreakable bonds (lambda 0.5), ball 0 fixed, a tip
+// MODEL (23) lets a bond act across a gap), unbreakable bonds (lambda 0.5), ball 0 fixed, a tip
 // load P along y on ball N-1, local damping 0.7 to reach the static state, no gravity.
 // Exact discrete answer (rigid balls, small rotations): with M = N-1 bonds and the arm
 // a = p/2 from each centre to the contact point, bond k (between balls k and k+1, at

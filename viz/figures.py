@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Plots of the paper's Figs. 3-9 from crumble run folders (SPEC section 8 outputs).
+"""Plots of the paper's Figs. 3-9 from crumble run folders (history.csv, psd.csv).
 
     viz/figures.py RUN_DIR [RUN_DIR ...] --out OUT_DIR [--labels mu=0.2,mu=0.4,...]
                    [--uncrushable RUN_DIR ...] [--uncrushable-labels ...] [--stage shear]

@@ -1,4 +1,4 @@
-// Fragments as connected components of the intact-bond graph (SPEC section 6); see the header
+// Fragments as connected components of the intact-bond graph (MODEL section 6); see the header
 // for the definitions. Choices made here:
 // - Graph: Boost's compressed_sparse_row_graph, built once per call from an edge list holding
 //   each intact bond in both directions (a handful of allocations, O(n + m) counting sort),

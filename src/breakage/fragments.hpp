@@ -1,4 +1,4 @@
-// Fragments: the connected pieces of bonded balls (SPEC section 6, paper section 2.3).
+// Fragments: the connected pieces of bonded balls (MODEL (42), paper section 2.3).
 //
 // The graph has one vertex per ball and one edge per intact parallel bond; its connected
 // components are the fragments, and a ball without an intact bond is a fragment by itself.

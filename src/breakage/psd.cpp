@@ -1,4 +1,4 @@
-// PSD, breakage indices and psd.csv rows (SPEC section 6); definitions in the header.
+// PSD, breakage indices and psd.csv rows (MODEL section 6); definitions in the header.
 #include "breakage/psd.hpp"
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Particle size distribution and breakage indices (SPEC section 6, paper Eqs. 1-2).
+// Particle size distribution and breakage indices (MODEL (43)-(48), paper Eqs. 1-2).
 //
 // The PSD of a set of fragments is the mass fraction passing F(D): the fraction of the total
 // mass in fragments of size <= D (each fragment weighted by its mass, sizes from paper Eq. 3).
@@ -46,7 +46,7 @@ double breakage_index_hardin(const std::vector<Fragment>& initial,
 // started; 0 when N_p = 0. Throws std::invalid_argument unless 0 <= N_b <= N_p.
 double bond_broken_ratio(std::int64_t broken_during_shear, std::int64_t intact_at_shear_start);
 
-// psd.csv (SPEC section 8): the header line "D,passing,strain", then one row per PSD step,
+// psd.csv: the header line "D,passing,strain", then one row per PSD step,
 // "D,passing,strain" in %.17g (every double round-trips exactly), strain the axial strain of
 // the snapshot.
 void write_psd_header(std::ostream& os);

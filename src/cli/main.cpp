@@ -1,4 +1,4 @@
-// crumble: the command line (SPEC 8).
+// crumble: the command line.
 //   crumble run SCENE.toml [--out DIR] [--set KEY=VALUE ...] [--resume DIR]
 //                          [--prepare STAGE] [--from PREPARED]
 //   crumble check SCENE.toml [--set KEY=VALUE ...]
@@ -108,7 +108,7 @@ void print_plan(const SceneSpec& spec, const Simulation& sim, const BuildReport&
     if (st.kind == StageKind::triaxial) std::printf(", to axial strain %.3g at %.3g m/s per platen", st.axial_strain, st.platen_velocity);
     std::printf("\n");
   }
-  // The parts of the step this scene switches on (issue 7); the others are skipped.
+  // The parts of the step this scene switches on; the others are skipped.
   std::printf("parts        bond loop      %s\n", s.bonds.empty() ? "off (no bonds)" : (std::to_string(s.bonds.size()) + " bonds").c_str());
   std::string spin;
   for (const StageSpec& st : spec.stages) {

@@ -1,4 +1,4 @@
-// The energy ledger of SPEC 7 (paper Eq. 4, made exact). Works and dissipations are sums since
+// The energy ledger of MODEL section 7 (paper Eq. 4, made exact). Works and dissipations are sums since
 // the stage started; stored terms are values now, their changes taken against the values at the
 // stage start. Each term is booked by the engine on the line where it happens.
 //
@@ -30,7 +30,7 @@ struct EnergyLedger {
   // Stored at the stage start, J.
   double strain0 = 0.0, bond0 = 0.0, kinetic0 = 0.0;
 
-  // SPEC 7 balance: input minus (changes of stored terms plus dissipations).
+  // MODEL (56): input minus (changes of stored terms plus dissipations).
   double residual() const {
     return boundary + body -
            ((strain - strain0) + (bond - bond0) + (kinetic - kinetic0) + friction + damping +

@@ -1,4 +1,4 @@
-// csv_import: packings written by other codes (scene [import], issue 7), read as strictly as
+// csv_import: packings written by other codes (scene [import]), read as strictly as
 // scene files. A file starts with a header line naming its columns (in any order, each once),
 // then one record per line; fields are separated by ',' and may be padded with spaces or tabs;
 // blank lines are skipped; CRLF line ends and a UTF-8 byte-order mark are accepted.

@@ -1,4 +1,4 @@
-// The files of a run (SPEC 8): history.csv, breaks.csv, psd.csv, final.csv, summary.json.
+// The files of a run: history.csv, breaks.csv, psd.csv, final.csv, summary.json.
 // Every row is flushed as it is written, so a run killed part-way leaves complete rows behind.
 #pragma once
 #include <cstdio>
@@ -42,7 +42,7 @@ class RunOutput {
   void check_psd();
 };
 
-// The columns of history.csv, in order (SPEC 8, then the paper's E_d by subtraction).
+// The columns of history.csv, in order (the ledger's terms, MODEL section 7, then the paper's E_d by subtraction).
 extern const char* const kHistoryHeader;
 
 }  // namespace crumble

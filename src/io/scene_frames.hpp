@@ -1,4 +1,4 @@
-// A run's VTK time series (SPEC 8): frames.pvd + frames/frame_NNNNNN.vtp (balls and bonds) and
+// A run's VTK time series: frames.pvd + frames/frame_NNNNNN.vtp (balls and bonds) and
 // walls.pvd + frames/walls_NNNNNN.vtp, written from the engine's Scene.
 #pragma once
 #include <string>

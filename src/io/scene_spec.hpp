@@ -1,4 +1,4 @@
-// SceneSpec: the validated content of a scene file, as plain data (SPEC section 8).
+// SceneSpec: the validated content of a scene file, as plain data.
 // The TOML reader (scene_toml) fills it and checks every key, type, range and cross-reference;
 // the engine builds its runtime Scene from it and trusts it. Units are SI.
 #pragma once
@@ -13,13 +13,13 @@ namespace crumble {
 using Array3 = std::array<double, 3>;
 
 struct RunSpec {
-  std::optional<double> dt;        // s; when absent dt = dt_safety * dt_crit (SPEC 1)
+  std::optional<double> dt;        // s; when absent dt = dt_safety * dt_crit (MODEL (8))
   double dt_safety = 0.8;          // (0, 1]: fraction of the critical time step
-  std::uint64_t seed = 1;          // the one seed of every random choice (SPEC 4)
+  std::uint64_t seed = 1;          // the one seed of every random choice (MODEL section 4)
   Array3 gravity{0.0, 0.0, 0.0};   // m/s^2
-  double local_damping = 0.7;      // [0, 1): Cundall's alpha, PFC's default (SPEC 1)
+  double local_damping = 0.7;      // [0, 1): Cundall's alpha, PFC's default (MODEL (4))
   double neighbor_skin = 0.2;      // (0, 2]: Verlet skin as a fraction of the mean ball radius
-  double density_scaling = 1.0;    // >= 1: inertia multiplier for quasi-static runs (issue 7)
+  double density_scaling = 1.0;    // >= 1: inertia multiplier for quasi-static runs (MODEL (1))
 };
 
 struct MaterialSpec {
@@ -73,7 +73,7 @@ struct WallSpec {
   int line = 0;
 };
 
-// Mass- or count-passing table of exo-sphere diameters (SPEC 4).
+// Mass- or count-passing table of exo-sphere diameters (MODEL (32), (33)).
 struct PsdSpec {
   std::vector<double> diameter;  // m, strictly increasing
   std::vector<double> passing;   // [0, 1], non-decreasing, first 0 and last 1
@@ -94,7 +94,7 @@ struct BoxWallsSpec {  // the six walls of [walls], used with [specimen]
   double kn = 0.0, ks = 0.0, friction = 0.0;
 };
 
-// [import] (issue 7): packings from other codes. The reader loads the files into
+// [import]: packings from other codes. The reader loads the files into
 // SceneSpec::balls and SceneSpec::bonds (csv_import.hpp), so nothing downstream differs.
 struct ImportSpec {
   std::string balls;  // path of balls.csv, resolved against the scene file's folder
@@ -111,7 +111,7 @@ struct StageSpec {
   // free: integrate for a duration or a number of steps (one of the two).
   std::optional<double> duration;        // s
   std::optional<std::int64_t> steps;
-  // isotropic and triaxial (SPEC 5).
+  // isotropic and triaxial (MODEL section 5).
   double confining_stress = 0.0;         // Pa
   std::optional<double> friction;        // contact friction during the stage (all contacts)
   std::optional<double> intra_friction;  // contacts within one original agglomerate
@@ -120,7 +120,7 @@ struct StageSpec {
   std::int64_t max_steps = 3000000;      // fail loudly beyond
   double platen_velocity = 0.05;         // m/s, each platen (triaxial)
   double axial_strain = 0.20;            // target (triaxial)
-  double servo_gain = 0.5;               // alpha of G = alpha A / (Kn Nc dt) (SPEC 5)
+  double servo_gain = 0.5;               // alpha of G = alpha A / (Kn Nc dt) (MODEL (38))
   double servo_max_speed = 0.1;          // m/s, cap of a servo-wall speed (triaxial: 10 x platen_velocity unless given)
   // Bonds cannot break during the stage: in a preparation stage the remedy for the overlaps
   // left by replacing exo-spheres with agglomerates; in a triaxial stage the uncrushable
@@ -139,7 +139,7 @@ struct OutputSpec {
   // many minutes of wall time, whichever comes first; 0: never (a stop signal still writes one).
   std::int64_t checkpoint_every = 0;     // steps
   double checkpoint_minutes = 0.0;       // minutes of wall time
-  bool energy = true;                    // book the energy ledger (SPEC 7); false: columns empty
+  bool energy = true;                    // book the energy ledger (MODEL section 7); false: columns empty
 };
 
 struct SceneSpec {

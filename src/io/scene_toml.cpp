@@ -1,4 +1,4 @@
-// scene_toml: the schema of scene files (SPEC 8) and --set. Each table is read through a
+// scene_toml: the schema of scene files and --set. Each table is read through a
 // toml_access::Section that knows the table's full list of keys; [import] loads its CSV files
 // through csv_import. Message format: see scene_toml.hpp.
 #include "io/scene_toml.hpp"
@@ -173,7 +173,7 @@ class SceneReader {
               "an overlap of at most 10% of the smaller radius");
   }
 
-  // [import] (issue 7): balls and bonds from CSV files, paths relative to the scene file's folder.
+  // [import]: balls and bonds from CSV files, paths relative to the scene file's folder.
   void read_import(const Section& root) {
     const toml::table* t = root.sub_table("import");
     if (!t) return;
@@ -265,12 +265,12 @@ class SceneReader {
     sp.box = s.vec3("box", std::nullopt, kPositive);
     sp.agglomerates = int(s.integer("agglomerates", 1, INT_MAX));
     sp.void_ratio = s.number("void_ratio", kPositive);
-    sp.psd = {{2.8e-3, 5.0e-3}, {0.0, 1.0}, PsdSpec::By::count};  // SPEC 4 default: uniform by count
+    sp.psd = {{2.8e-3, 5.0e-3}, {0.0, 1.0}, PsdSpec::By::count};  // default: uniform by count (MODEL section 9)
     if (const toml::table* p = s.sub_table("psd")) sp.psd = read_psd(*p);
     sp.ball_material = s.lookup("ball_material", spec_.materials, "material");
     sp.bond_material = s.lookup("bond_material", spec_.bond_materials, "bond_material");
     sp.removed_fraction = s.number("removed_fraction", kLowerUnit, sp.removed_fraction);
-    // SPEC 4: each agglomerate is at most the template's 57 balls and 228 bonds.
+    // Each agglomerate is at most the template's 57 balls and 228 bonds.
     const std::uint64_t n = std::uint64_t(sp.agglomerates), per = run_memory_bytes(57, 228);
     check_memory(*s.find("agglomerates"), "specimen.agglomerates", 57 * n, 228 * n,
                  std::to_string(n) + " agglomerates (up to " + std::to_string(57 * n) + " balls and " +
@@ -391,7 +391,7 @@ class SceneReader {
     return short_text(x) + " " + units[u];
   }
 
-  // Walls are rigid planes with an inward unit normal (SPEC 2): a ball behind a
+  // Walls are rigid planes with an inward unit normal (MODEL section 0): a ball behind a
   // wall, or overlapping it by more than 10% of its radius (the limit between balls), would be
   // shot back by a huge contact force at the first step. A wall with every ball behind it has
   // its normal the wrong way round and is reported at its normal; otherwise the first ball (by
@@ -456,7 +456,7 @@ class SceneReader {
   SceneSpec spec_;
 };
 
-// Applies one "--set KEY=VALUE" to the parsed document (SPEC 8). The value is parsed with the
+// Applies one "--set KEY=VALUE" to the parsed document. The value is parsed with the
 // source path "--set KEY", so every message about it names the override, not a file line.
 void apply_override(toml::table& root, const std::string& arg) {
   const std::size_t eq = arg.find('=');

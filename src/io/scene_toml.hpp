@@ -1,4 +1,4 @@
-// scene_toml: the strict reader of scene files (SPEC section 8) into a SceneSpec.
+// scene_toml: the strict reader of scene files into a SceneSpec.
 // Every key is checked: an unknown key, a wrong type, a missing required key, a non-finite or
 // out-of-range value, a dangling material name or an inconsistent table is a SceneError whose
 // message reads "FILE:LINE: key 'table.key': <problem>; allowed: <what is allowed>".
@@ -6,7 +6,7 @@
 // ('stage.shear.friction'), otherwise by their 0-based index ('ball[3].radius').
 // [import] loads its CSV files here too (csv_import.hpp): their errors read
 // "CSVFILE:LINE: column N 'NAME': <problem>; allowed: ...".
-// Geometry is checked too (issue 8): two balls with one centre (their contact normal is
+// Geometry is checked too: two balls with one centre (their contact normal is
 // undefined) or overlapping by more than 10% of the smaller radius, a ball behind a wall or
 // overlapping it by more than 10% of its radius, a wall with every ball behind it (its normal
 // points outwards), and counts whose run would not fit in memory (run_memory_bytes).
@@ -33,7 +33,7 @@ std::uint64_t physical_memory_bytes();
 std::uint64_t run_memory_bytes(std::uint64_t balls, std::uint64_t bonds);
 
 // Reads and validates the scene file at `path`. `overrides` are the "KEY=VALUE" strings of
-// `--set` (SPEC 8): KEY a dotted path whose array-of-tables entries are addressed by their
+// `--set`: KEY a dotted path whose array-of-tables entries are addressed by their
 // `name` (stage.shear.friction), VALUE in TOML syntax. They are applied to the parsed document
 // before validation, so they pass the same checks; their errors name "--set KEY" in place of
 // "FILE:LINE". Throws SceneError when the file is missing or unreadable, is not TOML, or fails

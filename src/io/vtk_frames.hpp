@@ -1,4 +1,4 @@
-// VTK output for ParaView (SPEC section 8): one .vtp PolyData per frame, walls in a sibling
+// VTK output for ParaView: one .vtp PolyData per frame, walls in a sibling
 // .vtp, and a hand-written .pvd collection (VTK 9.1 has no .pvd writer).
 //
 // Frame layout (what read_frame_vtp and crumble-render read back, and what another code must
@@ -7,7 +7,7 @@
 //   verts        one vertex cell per ball, cell k = ball k
 //   lines        one 2-point line per bond (broken bonds stay listed with bond_intact = 0)
 //   point data   "radius" m, "velocity" m/s, "angular_velocity" rad/s, "fragment" (label =
-//                smallest ball index of the fragment, SPEC 6), "agglomerate" (original
+//                smallest ball index of the fragment, MODEL section 6), "agglomerate" (original
 //                agglomerate id), "fragment_D" m (the fragment's D, paper Eq. 3), "mass" kg
 //   cell data    on the lines: "bond_intact" (1 intact, 0 broken), "sigma_ratio"
 //                (sigma_max / sigma_c), "tau_ratio" (tau_max / tau_c). A PolyData cell array

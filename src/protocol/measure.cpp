@@ -62,7 +62,7 @@ Row measure(Simulation& sim, const std::string& stage, const StageReference& ref
   row.stage = stage;
   const BoxStress b = box_stress(s, s.dt);
   if (ref.L0.prod() > 0.0) {
-    // SPEC 5: compression positive; z is the axial direction.
+    // MODEL (39), (40): compression positive; z is the axial direction.
     row.axial_strain = (ref.L0.z() - b.L.z()) / ref.L0.z();
     row.volumetric_strain = (ref.L0.prod() - b.L.prod()) / ref.L0.prod();
     row.sigma_1 = b.sigma.z();

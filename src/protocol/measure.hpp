@@ -1,4 +1,4 @@
-// What a history row reports (SPEC 5, 6, 8): strains and stresses from the box walls, bond and
+// What a history row reports (MODEL sections 5-7): strains and stresses from the box walls, bond and
 // fragment breakage, and the energy ledger.
 #pragma once
 #include <string>

@@ -99,7 +99,7 @@ struct StageRunner {
     }
   }
 
-  // The first step of a stage also fixes its references (SPEC 5: at the start of shearing
+  // The first step of a stage also fixes its references (MODEL section 5: at the start of shearing
   // strains and cumulative energies restart at zero, N_p and the initial PSD are recorded).
   void begin() {
     Scene& s = sim.scene;

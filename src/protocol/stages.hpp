@@ -1,4 +1,4 @@
-// The test protocol (SPEC 5): stages run in order on one Simulation. `free` integrates for a
+// The test protocol (MODEL section 5): stages run in order on one Simulation. `free` integrates for a
 // duration; `isotropic` servo-controls all six box walls to the confining stress until
 // equilibrium; `triaxial` drives the platens together while the lateral walls hold the
 // confining stress. Output goes through hooks so this floor never touches files.

@@ -1,4 +1,4 @@
-// Servo-controlled wall (PFC, SPEC 5): a proportional controller on the wall's normal stress.
+// Servo-controlled wall (PFC, MODEL (38)): a proportional controller on the wall's normal stress.
 // Pure function of the measured state; the stage driver applies the speed to the wall.
 #pragma once
 #include <algorithm>

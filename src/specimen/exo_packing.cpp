@@ -12,7 +12,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Radius expansion schedule (SPEC 4, "placed and relaxed ... until at rest").
+// Radius expansion schedule (MODEL (35)).
 // Start at half the final radii (solid fraction 0.70 / 8 = 0.09, so random centres overlap
 // little), grow linearly in kIncrements steps, relax after each one.
 constexpr double kStartFraction = 0.5;

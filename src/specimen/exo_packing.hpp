@@ -1,4 +1,4 @@
-// Exo-spheres of the paper's specimen (section 2.1; SPEC 4): diameters drawn from the
+// Exo-spheres of the paper's specimen (section 2.1; MODEL section 4): diameters drawn from the
 // agglomerate PSD, scaled to the target void ratio, placed at random in the box and relaxed by
 // radius expansion (frictionless, six fixed walls, deterministic) until at rest.
 #pragma once
@@ -44,7 +44,7 @@ class DiameterSampler {
 std::vector<std::pair<Index, Index>> pairs_within(const std::vector<Vec3>& x,
                                                   const std::vector<double>& r, double margin);
 
-// Steps 1-2 of the specimen (SPEC 4). The walls are rigid (see exo_packing.cpp): every centre
+// Steps 1-2 of the specimen (MODEL (32)-(35)). The walls are rigid (see exo_packing.cpp): every centre
 // ends at least its R from each wall. Consumes from rng, in this order: N uniforms for the
 // diameters, then 3 N for the starting centres (sphere by sphere, x, y, z). Throws
 // std::invalid_argument if the spec is unusable (N < 1, a box edge or e0 not positive, a

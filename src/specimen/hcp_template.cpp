@@ -21,7 +21,7 @@ AgglomerateTemplate hcp_template(double r) {
   const int n = 5;
   const double s3 = std::sqrt(3.0);
   const double layer = 2.0 * std::sqrt(6.0) / 3.0;
-  const double keep = 4.0 * (1.0 + 1.0e-9);  // R - r = 4 r, relative tolerance 1e-9 (SPEC 4)
+  const double keep = 4.0 * (1.0 + 1.0e-9);  // R - r = 4 r, relative tolerance 1e-9 (MODEL (30))
 
   AgglomerateTemplate t;
   for (int k = -n; k <= n; ++k) {

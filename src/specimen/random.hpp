@@ -1,4 +1,4 @@
-// Seeded random numbers for building a specimen (SPEC 4: everything random comes from one
+// Seeded random numbers for building a specimen (MODEL section 4: everything random comes from one
 // seeded generator, the same seed gives the same specimen bit for bit).
 //
 // std::mt19937_64 is fully specified by the C++ standard (its seeding too), so its 64-bit words

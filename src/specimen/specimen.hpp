@@ -1,4 +1,4 @@
-// The paper's specimen (section 2.1; SPEC 4): exo-spheres packed in the box, each replaced by a
+// The paper's specimen (section 2.1; MODEL section 4): exo-spheres packed in the box, each replaced by a
 // randomly rotated HCP agglomerate with a fraction of its balls removed, touching balls bonded.
 #pragma once
 #include <cstdint>
@@ -22,7 +22,7 @@ struct Specimen {
   double max_ball_overlap_rel = 0.0;  // largest such overlap / the smaller r of the pair
 };
 
-// Builds the specimen (SPEC 4) from one generator seeded with seed. Draw order:
+// Builds the specimen (MODEL (36)) from one generator seeded with seed. Draw order:
 //   1. pack_exo_spheres: N diameters, then 3 N starting coordinates;
 //   2. agglomerate by agglomerate, in exo-sphere order: its rotation (random_rotation), then
 //      the removed balls (partial Fisher-Yates: round(removed_fraction * 57) draws of below()).

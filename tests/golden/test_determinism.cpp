@@ -40,7 +40,7 @@ TEST(Determinism, SameSceneSameHash) {
 }
 
 // Local damping acts per Cartesian component, so it is not rotation invariant by design
-// (SPEC 1, as PFC): this test runs undamped, with friction, walls and collisions.
+// (MODEL (4), as PFC): this test runs undamped, with friction, walls and collisions.
 TEST(Determinism, RigidMotionGivesMovedResult) {
   const std::int64_t steps = 3000;
   const SceneSpec spec = gas_in_box(4, 5e-4, 1.0, 0.5, 0.0, 5e-8, steps);

@@ -1,4 +1,4 @@
-// Golden runs (issue 6): the paper's trends on the default scene, reference numbers kept in
+// Golden runs: the paper's trends on the default scene, reference numbers kept in
 // plain text next to this file, and a bit-exact state hash for a short run.
 //   CRUMBLE_REGENERATE=1 build/bin/test_golden   rewrites tests/golden/reference/*.txt
 #include <gtest/gtest.h>
@@ -122,8 +122,8 @@ TEST(Golden, PeakStrengthRisesWithFriction) {
 // Paper claims 3-5: dilation and breakage rise with mu. As for the peak, a single
 // 40-agglomerate specimen resolves the end points, not the order of neighbouring frictions:
 // adjacent mu differ by a handful of bonds and a few 1e-3 of eps_v, and that middle order
-// changed when the kernels changed at O(dt^2) (session 1: 16, 25, 39, 44 bonds broken at mu 0.2
-// to 0.8; with the mid-step frame: 20, 12, 109, 109; the table above prints the full order).
+// changes when the kernels change at O(dt^2) (16, 25, 39, 44 bonds broken at mu 0.2 to 0.8 with
+// the end-of-step frame, 20, 12, 109, 109 with the mid-step one; the table above prints the order).
 TEST(Golden, DilationRisesWithFriction) {
   const auto& runs = sweep();
   // eps_v is compression positive: more dilation is a more negative eps_v at the end.

@@ -1,4 +1,4 @@
-// The paper's protocol on a small specimen (SPEC 4, 5, 7): servo walls, the isotropic and
+// The paper's protocol on a small specimen (MODEL sections 4, 5, 7): servo walls, the isotropic and
 // triaxial stages, the energy ledger with every term non-zero, unbreakable bonds, and stage
 // friction. One isotropic state is prepared once and shared by the shearing tests.
 #include <gtest/gtest.h>
@@ -103,8 +103,8 @@ TEST(Protocol, IsotropicServoConvergesWithinCap) {
 }
 
 // Every term of the ledger is exercised (bonds break, contacts slip and separate, walls work,
-// damping dissipates) and the balance closes to issue 4's floor at every row. On halving dt
-// twice the residual falls at second order (issue 4): with the increments of bonds and contacts
+// damping dissipates) and the balance closes to 1e-3 of the boundary work at every row. On halving dt
+// twice the residual falls at second order: with the increments of bonds and contacts
 // resolved on the mid-step frame (tests/property/test_ledger_order.cpp isolates each mechanism);
 // resolved on the end-of-step frame it fell at first order (ratios 1.62, 1.99).
 TEST(Protocol, EnergyLedgerClosesWhileCrushing) {
@@ -122,7 +122,7 @@ TEST(Protocol, EnergyLedgerClosesWhileCrushing) {
     EXPECT_GT(E.bond_released, 0.0);
     EXPECT_GT(E.contact_released, 0.0);
     EXPECT_GT(E.boundary, 0.0);
-    // Issue 4's floor: |residual| under 1e-3 of the boundary work at every row.
+    // The floor: |residual| under 1e-3 of the boundary work at every row.
     for (const Row& row : run.rows) EXPECT_LE(std::abs(row.E.residual()), 1e-3 * std::abs(row.E.boundary) + 1e-12);
     residual[level] = std::abs(E.residual());
   }
@@ -136,7 +136,7 @@ TEST(Protocol, EnergyLedgerClosesWhileCrushing) {
   EXPECT_GT(order[1], 1.7);
 }
 
-// SPEC 5 / issue 4: during shearing sigma_3 (the mean of the four lateral walls) stays at the
+// MODEL section 5: during shearing sigma_3 (the mean of the four lateral walls) stays at the
 // confining stress. The servo is proportional, so the lateral walls lag the specimen's dilation
 // by v Kn Nc dt / (alpha A) (0.1-0.2% at 0.03 m/s), more where the needed speed nears the cap.
 TEST(Protocol, LateralStressFollowsTheConfiningStress) {
@@ -149,7 +149,7 @@ TEST(Protocol, LateralStressFollowsTheConfiningStress) {
   }
   std::printf("sigma_3 during shearing (mu 0.4, to 3%%): mean |sigma_3 - target| / target %.3g%%, "
               "worst row %.3g%% (%zu rows)\n", 100.0 * mean, 100.0 * worst, run.rows.size());
-  EXPECT_LT(mean, 0.01);   // issue 4's 1%, on the mean over the rows (measured 0.05%)
+  EXPECT_LT(mean, 0.01);   // 1%, on the mean over the rows (measured 0.05%)
   EXPECT_LT(worst, 0.01);  // and at every row here (measured 0.42%)
 }
 

@@ -1,4 +1,4 @@
-// Skips (issue 7): each part a scene does not need is skipped with results bit-identical to the
+// Skips: each part a scene does not need is skipped with results bit-identical to the
 // full computation (state_hash of runs with the skip forced off and on), and the energy ledger
 // is computed only when [output] energy asks for it.
 #include <gtest/gtest.h>

@@ -1,9 +1,9 @@
-// Scene edge cases (issue 8): the degenerate scenes a user can write, and what a DEM code must
+// Scene edge cases: the degenerate scenes a user can write, and what a DEM code must
 // do with each. Either it is refused with "FILE:LINE: key 'KEY': PROBLEM; allowed: RANGE" (the
 // line found in the test's own text) before anything runs or is allocated, or it runs and
 // behaves as the physics says: a single free ball falls as the leapfrog's closed-form solution.
 //   zero balls            refused: nothing to simulate
-//   a single ball         runs: free fall exact, local damping as SPEC 1, dt from its own stiffness
+//   a single ball         runs: free fall exact, local damping as MODEL (4), dt from its own stiffness
 //   coincident centres    refused, naming both balls and lines: the normal d/|d| is undefined
 //   a ball outside walls  refused at the ball: the wall would shoot it back with a huge force
 //   a wall normal outward refused at the normal: every ball is behind the wall
@@ -116,7 +116,7 @@ TEST(EdgeCases, ZeroBallsAreRefused) {
   EXPECT_TRUE(has(m, "header_only.csv:2: columns 'x', 'y', 'z', 'r': no balls after the header")) << m;
 }
 
-// Leapfrog (SPEC 1): v at half steps, v_{k+1/2} = v_{k-1/2} + a dt, x_{k+1} = x_k + v_{k+1/2} dt,
+// Leapfrog (MODEL (2), (3)): v at half steps, v_{k+1/2} = v_{k-1/2} + a dt, x_{k+1} = x_k + v_{k+1/2} dt,
 // the given velocity taken as v_{-1/2}. For a constant acceleration g this is exact:
 // x_n = x_0 + v_0 n dt + g dt^2 n (n + 1) / 2 and v = v_0 + n g dt.
 TEST(EdgeCases, SingleFreeBallFallsAsTheClosedForm) {
@@ -139,7 +139,7 @@ TEST(EdgeCases, SingleFreeBallFallsAsTheClosedForm) {
   EXPECT_EQ(sim.scene.w[0], Vec3::Zero());
 }
 
-// Local damping (SPEC 1) on a ball dropped from rest: the first step starts at v = 0, where
+// Local damping (MODEL (4)) on a ball dropped from rest: the first step starts at v = 0, where
 // the damping force is zero (sign 0), so v_1 = g dt; from then on it opposes the fall with
 // alpha |m g|, the ball falls at (1 - alpha) g: v_k = g dt (1 + (k - 1)(1 - alpha)).
 TEST(EdgeCases, SingleBallUnderLocalDampingFallsAtReducedGravity) {
@@ -176,7 +176,7 @@ TEST(EdgeCases, StageLocalDampingActsForItsStageOnly) {
                SceneError);
 }
 
-// With no contact, dt_crit is the ball's own (SPEC 1): min(sqrt(m / kn), sqrt(I / (ks r^2)))
+// With no contact, dt_crit is the ball's own (MODEL (6), (7)): min(sqrt(m / kn), sqrt(I / (ks r^2)))
 // with I = 2/5 m r^2, and dt = dt_safety dt_crit. Without gravity the ball stays where it is.
 TEST(EdgeCases, SingleBallTimeStepFromItsOwnStiffness) {
   const Lines l = join({kMaterial, ball("[0.0, 0.0, 0.0]"), kStage});

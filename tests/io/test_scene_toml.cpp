@@ -1,4 +1,4 @@
-// Tests of the strict scene reader (SPEC 8): the shared example scenes parse to the values
+// Tests of the strict scene reader: the example scenes parse to the values
 // written in them, every class of bad input is refused with "FILE:LINE: key 'KEY': ..." (the
 // line is found in the test's own text), --set overrides pass the same checks, and the
 // cell-grid overlap check agrees with a brute-force one on random packings.
@@ -24,7 +24,7 @@ std::string num(double x) {
   return std::string(buf, std::to_chars(buf, buf + sizeof buf, x).ptr);
 }
 
-// The example scenes of SPEC 8, in the repository's scenes/.
+// The example scenes, in the repository's scenes/.
 std::string scene_path(const std::string& name) {
   return std::string(CRUMBLE_SOURCE_DIR) + "/scenes/" + name;
 }
@@ -319,7 +319,7 @@ TEST(SceneToml, ReferencesAndGeometry) {
   expect_error(l, at(n), "material[1].name", {"duplicate name 'glass'"});
 }
 
-// Regression (issue 8): a normal whose squared length overflows (1e200) was normalised to
+// Regression: a normal whose squared length overflows (1e200) was normalised to
 // [0, 0, 0], and one whose squared length underflows (1e-200) was refused as zero-length.
 // Each is scaled to a unit vector along its direction.
 TEST(SceneToml, WallNormalsOfExtremeMagnitude) {
@@ -410,7 +410,7 @@ TEST(SceneToml, Psd) {
 
 TEST(SceneToml, NotYetSupportedAndOutput) {
   Lines l = ball_scene();
-  l.insert(l.end(), {"[import]", "balls = \"balls.csv\""});  // [import] replaces [[ball]] (issue 7)
+  l.insert(l.end(), {"[import]", "balls = \"balls.csv\""});  // [import] replaces [[ball]]
   expect_error(l, at(int(l.size()) - 1), "import", {"given together with [[ball]] entries"});
   l = ball_scene();
   l.insert(l.end(), {"[output]", "checkpoint_minutes = -1.0"});

@@ -1,4 +1,4 @@
-// Property tests of the parallel bond (SPEC 3, src/physics/bond_parallel.hpp) and of
+// Property tests of the parallel bond (MODEL section 3, src/physics/bond_parallel.hpp) and of
 // rotate_onto_plane (core/contact_frame.hpp). The kernel is called directly on generated bonded
 // pairs: radii 0.2-0.6 mm, a random orientation, a gap within +-1% of Ri + Rj, small random
 // velocities and spins, a random number of leapfrog steps (positions at step n, velocities at
@@ -69,13 +69,13 @@ Pair draw_pair(bool breakable) {
   return q;
 }
 BondState bond_of(const Pair& q) { return make_bond(q.k.xi, q.k.xj, q.k.Ri, q.k.Rj, q.lambda); }
-// n and xc as the kernel writes them (SPEC 2: xc = xi + (Ri + g/2) n).
+// n and xc as the kernel writes them (MODEL (23): xc = xi + (Ri + g/2) n).
 Vec3 normal_of(const PairKinematics& k) { const Vec3 d = k.xj - k.xi; return d * (1.0 / d.norm()); }
 Vec3 contact_point(const PairKinematics& k) {
   const double L = (k.xj - k.xi).norm();
   return k.xi + (k.Ri + 0.5 * (L - k.Ri - k.Rj)) * normal_of(k);
 }
-// Contact-point velocity of j relative to i, written as the kernel does (SPEC 2).
+// Contact-point velocity of j relative to i, written as the kernel does (MODEL (13)).
 Vec3 rel_velocity(const PairKinematics& k) {
   const Vec3 xc = contact_point(k);
   return (k.vj + k.wj.cross(xc - k.xj)) - (k.vi + k.wi.cross(xc - k.xi));
@@ -89,7 +89,7 @@ void preload(BondState& s) {
 }
 
 struct Motion { Vec3 vi, vj, wi, wj; };
-std::vector<Motion> draw_history() {  // m/s up to 0.1 (SPEC 5 platens: 0.05), rad/s up to 200
+std::vector<Motion> draw_history() {  // m/s up to 0.1 (the paper's platens: 0.05), rad/s up to 200
   std::vector<Motion> h(*rc::gen::inRange(1, 201));
   for (auto& m : h) m = {draw_box(0.1), draw_box(0.1), draw_box(200.0), draw_box(200.0)};
   return h;
@@ -109,7 +109,7 @@ std::vector<Record> run(const Pair& q, const std::vector<Motion>& h) {
   return out;
 }
 
-// Pure relative motions of j (SPEC 3 terms one at a time) at fixed positions, on top of a
+// Pure relative motions of j (the terms of MODEL (25) one at a time) at fixed positions, on top of a
 // common translation u: rate is a speed (m/s) for opening and sliding, a relative spin (rad/s)
 // for twist and bending. Spins are split -1/2, +1/2 between i and j, so the mean spin about n
 // (the twist of the stored vectors) is exactly zero, and each ball turns about the contact
@@ -245,7 +245,7 @@ RC_GTEST_PROP(BondParallel, SmallIncrementsFollowTheStiffnesses, ()) {
   RC_ASSERT((s.Mbs - Mbs).norm() <= tol(kI * Ts, s0.Mbs.norm(), s.Mbs.norm()));
 }
 
-// Rate (m/s or rad/s) of a pure mode that raises its stress by strength / N_t per step (SPEC 3):
+// Rate (m/s or rad/s) of a pure mode that raises its stress by strength / N_t per step (MODEL (25), (27)):
 // d(sigma) = kn_bar dUn (opening), kn_bar Rb dTs (bending); d(tau) = ks_bar dUs, ks_bar Rb dTn.
 bool is_tensile(Mode m) { return m == Mode::opening || m == Mode::bending; }
 double rate_to_fail(const Pair& q, const BondState& s, Mode m, double N_t) {
@@ -314,7 +314,7 @@ RC_GTEST_PROP(BondParallel, UnbreakableBondsNeverBreak, ()) {
   RC_ASSERT(peak > 2.0);  // the drive went well past a strength: a breakable bond would break
 }
 
-// /work/shared/scenes/bonded_pair_tension.toml: two r = 0.5 mm balls 1 mm apart, lambda 0.5,
+// scenes/bonded_pair_tension.toml: two r = 0.5 mm balls 1 mm apart, lambda 0.5,
 // kn_bar 4e12 N/m^3, sigma_c = tau_c = 1e8 Pa, ball j pulled along +x at 0.1 m/s, dt 1e-8 s.
 // It must break in tension at Fbn = sigma_c pi (lambda r)^2 = 19.635 N, after 2.5e-5 m.
 TEST(BondParallel, TensionSceneBreaksAtTheTensileStrength) {
@@ -351,7 +351,7 @@ TEST(BondParallel, TensionSceneBreaksAtTheTensileStrength) {
 }
 
 // Work of the bond on both balls over one leapfrog step: trapezoid of the forces and moments
-// at the two ends of the step (old, new) with the velocities of the step (SPEC 7 style).
+// at the two ends of the step (old, new) with the velocities of the step (as the ledger, MODEL section 7).
 double step_work(const BondResult& o, const BondResult& r, const PairKinematics& k, double dt,
                  double* abs_sum) {
   const Vec3 sums[4] = {o.Fi + r.Fi, o.Ti + r.Ti, o.Fj + r.Fj, o.Tj + r.Tj};
@@ -367,7 +367,7 @@ double step_work(const BondResult& o, const BondResult& r, const PairKinematics&
 // Exact form of "stored energy = work done on the bond": with no relative translation of the
 // centres (vi = vj, so the frame stays put under leapfrog) and no mean spin about n, each
 // increment obeys E_new - E_old = -1/2 (F_old + F_new).V dt - 1/2 (M_old + M_new).dTheta
-// exactly (SPEC 3 is linear in the increments), and V dt, dTheta are what the balls' velocities
+// exactly (MODEL (25) is linear in the increments), and V dt, dTheta are what the balls' velocities
 // and spins do. A common spin c in the plane slides the contact point; a relative spin w bends
 // and twists the bond.
 RC_GTEST_PROP(BondParallel, StoredEnergyEqualsWorkOnTheBondExactly, ()) {

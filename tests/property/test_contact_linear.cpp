@@ -1,4 +1,4 @@
-// Property tests of the linear contact law (SPEC 2) and local damping (SPEC 1), calling the
+// Property tests of the linear contact law (MODEL section 2) and local damping (MODEL (4)), calling the
 // kernels directly over generated valid states.
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
@@ -150,7 +150,7 @@ RC_GTEST_PROP(ContactLinear, FrictionNeverAddsEnergyAndClosesTheShearBalance, ()
   const Vec3 Fs_old = c.s.Fs - c.s.Fs.dot(n) * n;
   const LinearLawResult r = linear_contact_law(c.p, Un, dUs, Fs_old);
   RC_ASSERT(r.slip >= 0.0);
-  // Exact balance (SPEC 7): the trapezoidal work of the shear force on the increment equals the
+  // Exact balance (MODEL (19)): the trapezoidal work of the shear force on the increment equals the
   // change of the shear spring energy plus the slip dissipation, whenever the booked slip is
   // the exact one (it is clipped at 0 only in the reversal case documented in the kernel).
   const double work = -0.5 * (Fs_old + r.Fs).dot(dUs);
@@ -171,7 +171,7 @@ RC_GTEST_PROP(DampingLocal, NeverAddsEnergy, ()) {
   for (int k = 0; k < 3; ++k) RC_ASSERT(std::abs(d[k]) == alpha * std::abs(F[k]) || v[k] == 0.0);
 }
 
-// The branch-free form is the SPEC 1 formula, -alpha |F_k| sign(v_k), bit for bit, zeros of v
+// The branch-free form is the formula of MODEL (4), -alpha |F_k| sign(v_k), bit for bit, zeros of v
 // (either sign) included.
 RC_GTEST_PROP(DampingLocal, IsMinusAlphaAbsFTimesTheSignOfV, ()) {
   const double alpha = *in_range(0.0, 0.99);
@@ -255,5 +255,5 @@ RC_GTEST_PROP(ContactLinear, FourLanesAreFourSingleSteps, ()) {
 }
 
 TEST(ContactLinear, SeriesStiffness) {
-  EXPECT_EQ(in_series(4e6, 4e6), 2e6);  // SPEC 2's example, exact in binary
+  EXPECT_EQ(in_series(4e6, 4e6), 2e6);  // MODEL (11)'s example, exact in binary
 }

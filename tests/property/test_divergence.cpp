@@ -1,4 +1,4 @@
-// Divergence detection (issue 7): each test of engine/divergence.hpp as a pure function, then
+// Divergence detection (MODEL section 8): each test of engine/divergence.hpp as a pure function, then
 // each one firing inside advance() on a scene built to trip it (naming the right step, ball and
 // cause), and sound runs that never trip them.
 #include <gtest/gtest.h>

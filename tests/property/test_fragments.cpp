@@ -1,4 +1,4 @@
-// Fragments, PSD and breakage indices (SPEC section 6, paper Eqs. 1-3): identities over
+// Fragments, PSD and breakage indices (MODEL section 6, paper Eqs. 1-3): identities over
 // generated clusters of bonded balls (HCP lattice blocks, random sites kept, random bonds
 // intact, some with unequal radii), rigid motions and reorderings.
 #include "breakage/fragments.hpp"
@@ -35,14 +35,14 @@ Fragments fragments_of(const Cluster& c) {
 
 double ball_mass(double r) { return 2600.0 * 4.0 / 3.0 * std::numbers::pi * r * r * r; }  // kg
 
-// SPEC 4 HCP site: r (2i + ((j+k) mod 2), sqrt(3) (j + (k mod 2)/3), (2 sqrt(6)/3) k).
+// HCP site (MODEL (30)): r (2i + ((j+k) mod 2), sqrt(3) (j + (k mod 2)/3), (2 sqrt(6)/3) k).
 Vec3 hcp_site(int i, int j, int k, double r) {
   const int jk = ((j + k) % 2 + 2) % 2;
   const int km = (k % 2 + 2) % 2;
   return r * Vec3(2.0 * i + jk, std::sqrt(3.0) * (j + km / 3.0), (2.0 * std::sqrt(6.0) / 3.0) * k);
 }
 
-// Bonds between balls [first, end) whose centres are 2 r apart within 1e-6 relative (SPEC 4).
+// Bonds between balls [first, end) whose centres are 2 r apart within 1e-6 relative (MODEL (31)).
 void bond_touching(Cluster& c, std::size_t first, double r) {
   for (std::size_t a = first; a < c.x.size(); ++a)
     for (std::size_t b = a + 1; b < c.x.size(); ++b)
@@ -57,7 +57,7 @@ Cluster hcp_template(double r) {
     for (int j = -5; j <= 5; ++j)
       for (int i = -5; i <= 5; ++i) {
         const Vec3 s = hcp_site(i, j, k, r);
-        if (s.norm() <= 4.0 * r * (1.0 + 1e-9))  // |x| <= R - r, SPEC 4's tolerance
+        if (s.norm() <= 4.0 * r * (1.0 + 1e-9))  // |x| <= R - r, the tolerance of MODEL (30)
           c.x.push_back(s), c.r.push_back(r), c.m.push_back(ball_mass(r));
       }
   bond_touching(c, 0, r);

@@ -1,4 +1,4 @@
-// Convergence order of the energy ledger's residual (SPEC 7, issue 4), one mechanism at a time.
+// Convergence order of the energy ledger's residual (MODEL (56)), one mechanism at a time.
 // Each scene isolates one way a long-lived interaction can leave energy unbooked: a bonded pair
 // that rotates while it vibrates (bond normal, shear, twist and bending springs on a turning
 // plane), a ball rolling off a fixed ball (a frictional contact whose plane turns, no slip),
@@ -72,8 +72,8 @@ SceneSpec rotating_bonded_pair(double damping) {
   return s;
 }
 
-// A ball rolling off the top of a fixed ball under gravity (no slip at mu = 5, SPEC 2's
-// incremental shear spring on a turning plane); starts 0.2 rad from the top at rest.
+// A ball rolling off the top of a fixed ball under gravity (no slip at mu = 5, the
+// incremental shear spring of MODEL (15)-(17) on a turning plane); starts 0.2 rad from the top at rest.
 SceneSpec rolling_off_fixed_ball(double friction, double spin = 0.0) {
   SceneSpec s;
   s.path = "<rolling off>";
@@ -98,7 +98,7 @@ SceneSpec ball_on_floor(bool hold_rotation, const Array3& v_ball, const Array3& 
   s.run.gravity = {0, 0, -1e4};
   s.materials.push_back(glass(friction));
   BallSpec b = ball({0, 0, r - 6.8e-9}, r, v_ball);  // overlap m g / Kn
-  b.angular_velocity = {0.0, 0.0, 2000.0};  // a spin about the normal: the twist of SPEC 2
+  b.angular_velocity = {0.0, 0.0, 2000.0};  // a spin about the normal: the twist of MODEL (14)
   if (hold_rotation) { b.fixed = Fixity::rotation; b.angular_velocity = {0, 0, 0}; }
   s.balls = {b};
   WallSpec floor = wall("floor", {0, 0, 0}, {0, 0, 1}, friction);

@@ -1,4 +1,4 @@
-// Properties of the specimen generator (SPEC 4): the HCP template, the seeded generator and its
+// Properties of the specimen generator (MODEL section 4): the HCP template, the seeded generator and its
 // rotations, the PSD sampler, the exo-sphere packing and the agglomerate replacement.
 #include <Eigen/LU>  // determinant
 #include <gtest/gtest.h>
@@ -24,7 +24,7 @@ SpecimenSpec paper_spec(double box, int agglomerates, double removed) {
   s.box = {box, box, box};
   s.agglomerates = agglomerates;
   s.void_ratio = 0.429;
-  s.psd.diameter = {2.8e-3, 5.0e-3};  // SPEC 4 default: uniform by count
+  s.psd.diameter = {2.8e-3, 5.0e-3};  // the default: uniform by count
   s.psd.passing = {0.0, 1.0};
   s.psd.by = PsdSpec::By::count;
   s.removed_fraction = removed;
@@ -194,7 +194,7 @@ TEST(DiameterSampler, CountTableIsInvertedLinearly) {
 
 // ---- the specimen ----------------------------------------------------------------------
 
-// Empty if s is a valid specimen for spec (SPEC 4), else the first problem found.
+// Empty if s is a valid specimen for spec (MODEL section 4), else the first problem found.
 std::string specimen_errors(const SpecimenSpec& spec, const Specimen& s) {
   const ExoPacking& exo = s.exo;
   const std::size_t N = static_cast<std::size_t>(spec.agglomerates);
@@ -230,7 +230,7 @@ std::string specimen_errors(const SpecimenSpec& spec, const Specimen& s) {
     for (int k = 0; k < 3; ++k) {
       if (s.x[i][k] - r < -1e-8 * r || s.x[i][k] + r > L[k] + 1e-8 * r) return "ball outside";
     }
-    // Every pair of the same agglomerate at centre distance 2 r (tolerance 1e-6, SPEC 4).
+    // Every pair of the same agglomerate at centre distance 2 r (tolerance 1e-6, MODEL (31)).
     for (std::size_t j = i + 1; j < s.x.size() && j / per == a; ++j) {
       if (std::abs((s.x[j] - s.x[i]).norm() - 2.0 * r) <= 1e-6 * 2.0 * r)
         bonds.emplace_back(static_cast<Index>(i), static_cast<Index>(j));

@@ -38,8 +38,8 @@ inline StageSpec free_stage(std::int64_t steps) {
   return s;
 }
 
-// The preparation stage of SPEC 5 at the confining stress: isotropic compression at contact
-// friction 0.01 with unbreakable bonds (SPEC 4's remedy for the exo-sphere overlaps).
+// The preparation stage of MODEL section 5 at the confining stress: isotropic compression at contact
+// friction 0.01 with unbreakable bonds (the remedy for the exo-sphere overlaps, MODEL section 9).
 inline StageSpec isotropic_prep_stage(double confining_stress) {
   StageSpec s;
   s.name = "isotropic";
@@ -81,7 +81,7 @@ inline SceneSpec gas_in_box(int n, double r, double v_max, double friction, doub
 }
 
 // A specimen of n agglomerates at the paper's number density (edge 30 mm x (n/562)^(1/3)) with
-// the paper's materials (SPEC 4, Table 1) and frictionless box walls; no stages.
+// the paper's materials (the paper's Table 1) and frictionless box walls; no stages.
 inline SceneSpec small_specimen_spec(int n, double edge, bool breakable, std::uint64_t seed = 1) {
   SceneSpec s;
   s.path = "<small specimen>";

@@ -1,9 +1,11 @@
 #!/bin/bash
 # Side-by-side speed of crumble and the peer DEM codes (YADE, LAMMPS, LIGGGHTS) on their common
-# scene (/work/shared/peers/README.md; issue 7): ns per ball-step = stepping wall time /
-# (steps x balls), setup excluded, median of RUNS runs, one process at a time, one thread each,
-# interleaved (round k runs every code once).
-#   validation/bench/bench_peers.sh            (from the repository root)
+# scene (validation/bench/README.md): ns per ball-step = stepping wall time / (steps x balls),
+# setup excluded, median of RUNS runs, one process at a time, one thread each, interleaved
+# (round k runs every code once).
+#   validation/bench/bench_peers.sh PEERS_DIR      (from the repository root)
+# PEERS_DIR: the folder of the peer benchmark setup (make_scene.py, yade/agglo_triax.py,
+# lammps/csv2lammps.py, lammps/csv2liggghts.py, lammps/in.agglom, lammps/in.agglom.liggghts).
 # Environment: CRUMBLE (default build/bin/crumble), SCENE_DIR (default /tmp/crumble_peer_scene,
 # made by peer_scene/make.sh when it has no scene.toml), STEPS (2000), RUNS (3), PEERS (1; 0
 # times crumble only), WORK (scratch folder for outputs and logs, default SCENE_DIR/bench).
@@ -13,6 +15,14 @@
 #   apt-get install -y --no-install-recommends yade lammps liggghts python3-numpy
 # (never without --no-install-recommends: apt would then remove libvtk9-dev).
 set -euo pipefail
+usage="usage: $0 PEERS_DIR
+  PEERS_DIR: the folder of the peer benchmark setup, the one holding make_scene.py and the
+  peers' decks (yade/agglo_triax.py, lammps/in.agglom, ...)"
+[ $# -eq 1 ] || { echo "$usage" >&2; exit 2; }
+[ -f "$1/make_scene.py" ] || {
+  echo "$0: no make_scene.py in '$1': pass the folder of the peer benchmark setup as PEERS_DIR" >&2
+  echo "$usage" >&2; exit 2; }
+peerdir=$(cd "$1" && pwd)
 repo=$(cd "$(dirname "$0")/../.." && pwd)
 crumble=${CRUMBLE:-$repo/build/bin/crumble}
 scene=${SCENE_DIR:-/tmp/crumble_peer_scene}
@@ -21,11 +31,10 @@ runs=${RUNS:-3}
 peers=${PEERS:-1}
 work=${WORK:-$scene/bench}
 py=/usr/bin/python3
-peerdir=/work/shared/peers
 export OMP_NUM_THREADS=1
 
 [ -x "$crumble" ] || { echo "no crumble binary at $crumble (set CRUMBLE)" >&2; exit 1; }
-[ -f "$scene/scene.toml" ] || "$repo/validation/bench/peer_scene/make.sh" "$scene" 562 "$steps" >&2
+[ -f "$scene/scene.toml" ] || "$repo/validation/bench/peer_scene/make.sh" "$peerdir" "$scene" 562 "$steps" >&2
 mkdir -p "$work"
 balls=$(($(wc -l < "$scene/balls.csv") - 1))
 

@@ -1,4 +1,4 @@
-// Timing of find_fragments on a paper-sized specimen (SPEC sections 4 and 6): 562 agglomerates,
+// Timing of find_fragments on a paper-sized specimen (MODEL sections 4 and 6): 562 agglomerates,
 // each the 57-ball HCP template minus 6 random balls (no rotation, they do not affect the
 // graph), on a cubic grid, about 28,700 balls and 102,000 bonds; 5% of the bonds broken at
 // random. Prints the counts and the median wall time of 21 calls. Usage: bench_fragments [seed]
@@ -21,7 +21,7 @@ namespace {
 // Uniform in [0, 1) from the top 53 bits of one 64-bit word (no std distributions).
 double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
-// SPEC 4 template: HCP sites r (2i + ((j+k) mod 2), sqrt(3) (j + (k mod 2)/3), (2 sqrt(6)/3) k)
+// The template of MODEL (30): HCP sites r (2i + ((j+k) mod 2), sqrt(3) (j + (k mod 2)/3), (2 sqrt(6)/3) k)
 // with |x| <= R - r = 4 r (relative tolerance 1e-9).
 std::vector<Vec3> hcp_template(double r) {
   std::vector<Vec3> sites;

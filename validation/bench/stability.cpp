@@ -1,4 +1,4 @@
-// Numerical stability stress test (issue 7; not a ctest test): runs each scene at dt / dt_crit
+// Numerical stability stress test (not a ctest test): runs each scene at dt / dt_crit
 // from 0.5 to 2 and beyond, and reports which runs stay stable and the largest stable ratio
 // (bisected to 0.01 between the last stable and the first unstable grid ratio).
 //   stability [steps=20000]
@@ -9,7 +9,7 @@
 // Theory (validation/README.md, "Numerical stability"): leapfrog on one spring k, mass m, is
 // stable for omega dt < 2, dt < 2 sqrt(m/k). Local damping alpha adds alpha |F| against the
 // motion; in the growing mode (x and v alternating in sign every step) that is +alpha F, a
-// stiffness (1 + alpha) k, so the limit drops to 2 sqrt(m / ((1 + alpha) k)). SPEC 1's dt_crit =
+// stiffness (1 + alpha) k, so the limit drops to 2 sqrt(m / ((1 + alpha) k)). MODEL (7)'s dt_crit =
 // min over balls of sqrt(m / K_tran) and sqrt(I / K_rot), with K summed over all the ball's
 // candidate pairs, walls and bonds.
 #include <cmath>

@@ -1,4 +1,4 @@
-// Run time against error (issue 7): one isotropic state of the small triaxial scene, then the
+// Run time against error: one isotropic state of the small triaxial scene, then the
 // shearing stage from a copy of it for each variant of one knob (dt_safety, density scaling,
 // platen speed, Verlet skin, history interval). Writes, per variant, its history rows
 // (rows/NAME.csv, every column at full precision, with the process CPU time at each row) and
@@ -107,7 +107,7 @@ double mean_radius(const Scene& s) {
 }
 
 // Mean agglomerate diameter, m: twice the largest distance of a ball surface from the
-// agglomerate's centroid (the exo-sphere the agglomerate was carved from, SPEC 4).
+// agglomerate's centroid (the exo-sphere the agglomerate was carved from, MODEL (36)).
 double mean_agglomerate_diameter(const Scene& s) {
   std::map<Index, std::pair<Vec3, int>> centre;
   for (std::size_t a = 0; a < s.size(); ++a) {
@@ -151,7 +151,7 @@ void write_rows(const std::string& file, const std::vector<Sample>& rows) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"pareto: run time against error of the shearing stage (issue 7)"};
+  CLI::App app{"pareto: run time against error of the shearing stage"};
   std::string scene = CRUMBLE_SOURCE_DIR "/scenes/small_triaxial.toml", out = "build/pareto";
   std::vector<std::string> only;
   bool list = false;

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Run time against error (issue 7): reads the harness's files (runs.csv, rows/NAME.csv from
+"""Run time against error: reads the harness's files (runs.csv, rows/NAME.csv from
 build/bin/pareto), writes validation/pareto/results.csv and pareto.png, and prints the README's
 tables in Markdown.
 

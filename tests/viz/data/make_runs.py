@@ -3,7 +3,7 @@
 
     make_runs.py OUT_DIR   ->  OUT_DIR/run_a, OUT_DIR/run_b
 
-Each holds history.csv (the SPEC section 8 header: 4 isotropic rows, then 21 shear rows at
+Each holds history.csv (the columns crumble writes: 4 isotropic rows, then 21 shear rows at
 axial strain 0..10 %), psd.csv (snapshots at 0, 5 and 10 % strain) and summary.json. The
 curves are closed-form shapes with the paper's trends (q, B_b and crushing grow with mu), not
 simulation output. run_a's summary.json records the shear friction (0.2), run_b's does not,
