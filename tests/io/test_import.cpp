@@ -1,9 +1,10 @@
-// Tests of [import] (issue 7): balls.csv and bonds.csv written into a temporary folder load into
-// the SceneSpec with the values, materials and agglomerate ids written in them; every class of
-// bad CSV input is refused with "CSVFILE:LINE: column ..." (the line and column are those of
-// the test's own text); paths are resolved against the scene file's folder; numbers read back
-// bit for bit; the overlap check agrees with a brute-force one; and the peer codes' 562-
-// agglomerate scene (or, without python3-numpy, a lattice of our own) reads in well under 1 s.
+// Tests of [import]: balls.csv and bonds.csv written into a temporary folder load into the
+// SceneSpec with the values, materials and agglomerate ids written in them; every class of bad
+// CSV input is refused with "CSVFILE:LINE: column ..." (the line and column are those of the
+// test's own text); paths are resolved against the scene file's folder; numbers read back bit
+// for bit; the overlap check agrees with a brute-force one; files written by the peer codes'
+// scene generator (tests/io/data/peer_scene) read as agglomerates of touching bonded balls; and
+// a lattice the size of the paper's specimen reads in well under 1 s.
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
@@ -14,7 +15,6 @@
 #include <climits>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -339,35 +339,55 @@ TEST(Import, LatticeCountsAndBondsWithinAgglomerates) {
   }
 }
 
-// The peer codes' scene (/work/shared/peers/README.md): 562 agglomerates, 28,662 balls and
-// 102,257 bonds, each bond within one agglomerate. Needs /usr/bin/python3 with numpy; without
-// it, a lattice of about the same size: 133 agglomerates of 6^3 balls (28,728 balls).
-TEST(Import, PeerSceneReadsWellUnderASecond) {
+// Files written by the peer codes' scene generator (the benchmark of validation/bench/README.md),
+// 4 agglomerates, committed in tests/io/data/peer_scene: 204 balls and 734 bonds (the files'
+// rows). Each agglomerate is the 57-ball template with 6 balls removed, and every bond joins two
+// touching balls of one agglomerate: what the generator promises, checked on what the reader
+// made of its text.
+TEST(Import, PeerGeneratorFilesReadAsBondedAgglomerates) {
   const TempDir d("peer");
-  const bool peers = fs::exists("/work/shared/peers/make_scene.py") &&
-                     std::system("/usr/bin/python3 -c 'import numpy' > /dev/null 2>&1") == 0;
-  std::size_t n_balls = 133 * 216, n_bonds = 133 * 540;
-  if (peers) {
-    const std::string cmd =
-        "/usr/bin/python3 /work/shared/peers/make_scene.py 562 " + d.path.string() + " 1 > /dev/null";
-    ASSERT_EQ(std::system(cmd.c_str()), 0);
-    n_balls = 28662, n_bonds = 102257;
-  } else {
-    write_lattice(d, 133, 6, 2.5e-4);
+  const fs::path data = fs::path(CRUMBLE_SOURCE_DIR) / "tests/io/data/peer_scene";
+  for (const char* f : {"balls.csv", "bonds.csv"}) fs::copy_file(data / f, d.path / f);
+  const SceneSpec s = read_scene(d.write("scene.toml", scene_text(kBonded)));
+  ASSERT_EQ(s.balls.size(), 204u);
+  EXPECT_EQ(s.bonds.size(), 734u);
+  std::vector<int> per_agg(4, 0);
+  for (const BallSpec& b : s.balls) {
+    ASSERT_GE(b.agglomerate, 0);
+    ASSERT_LT(b.agglomerate, 4);
+    ++per_agg[std::size_t(b.agglomerate)];
   }
+  for (int n : per_agg) EXPECT_EQ(n, 57 - 6);
+  for (const BondSpec& b : s.bonds) {
+    const BallSpec& p = s.balls[std::size_t(b.i)];
+    const BallSpec& q = s.balls[std::size_t(b.j)];
+    ASSERT_LT(b.i, b.j);
+    ASSERT_EQ(p.agglomerate, q.agglomerate);
+    double d2 = 0.0;
+    for (int e = 0; e < 3; ++e) d2 += (q.position[e] - p.position[e]) * (q.position[e] - p.position[e]);
+    // Touching within 1e-6 of 2 r: the files carry 10 significant digits (rounding ~1e-9 r).
+    EXPECT_NEAR(std::sqrt(d2), p.radius + q.radius, 1e-6 * (p.radius + q.radius));
+  }
+}
+
+// A lattice the size of the paper's specimen: 133 agglomerates of 6^3 balls (28,728 balls,
+// 71,820 bonds), each bond within one agglomerate.
+TEST(Import, PaperSizedSceneReadsWellUnderASecond) {
+  const TempDir d("paper_sized");
+  write_lattice(d, 133, 6, 2.5e-4);
   const std::string scene = d.write("scene.toml", scene_text(kBonded));
   const auto t0 = std::chrono::steady_clock::now();
   const SceneSpec s = read_scene(scene);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_EQ(s.balls.size(), n_balls);
-  EXPECT_EQ(s.bonds.size(), n_bonds);
+  EXPECT_EQ(s.balls.size(), 133u * 216u);
+  EXPECT_EQ(s.bonds.size(), 133u * 540u);
   int max_agg = -1;
   for (const BallSpec& b : s.balls) max_agg = std::max(max_agg, b.agglomerate);
-  EXPECT_EQ(max_agg, peers ? 561 : 132);
+  EXPECT_EQ(max_agg, 132);
   for (const BondSpec& b : s.bonds)
     ASSERT_EQ(s.balls[std::size_t(b.i)].agglomerate, s.balls[std::size_t(b.j)].agglomerate);
   // About 0.08 s on a shared core (from_chars parsing, O(N log N) overlap check); the bound is
-  // the issue's "well under a second" with room for a loaded machine.
+  // "well under a second" with room for a loaded machine.
   EXPECT_LT(seconds, 1.0);
   std::printf("read %zu balls, %zu bonds in %.3f s\n", s.balls.size(), s.bonds.size(), seconds);
 }
