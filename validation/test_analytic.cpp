@@ -26,7 +26,7 @@ void report(const char* quantity, double expected, double observed, double tol) 
 
 }  // namespace
 
-// Two equal balls meet head-on (scenes/two_ball_impact.toml, the shared scene as it is).
+// Two equal balls meet head-on (scenes/two_ball_impact.toml, the example scene as it is).
 TEST(Analytic, HeadOnImpact) {
   const SceneSpec spec = read_scene(CRUMBLE_SOURCE_DIR "/scenes/two_ball_impact.toml");
   Simulation sim = build_simulation(spec);

@@ -157,7 +157,7 @@ TEST(Golden, LedgerClosesAtEveryRow) {
 
 // The reference numbers: the dynamics use only + - * / and sqrt (exact IEEE operations) and
 // are serial, so a build with this compiler and these flags reproduces them bit for bit on any
-// x86-64 machine (TOOLCHAIN.md); the file keeps 10 digits, hence 1e-9 relative. Another
+// x86-64 machine (README, "Build flags"); the file keeps 10 digits, hence 1e-9 relative. Another
 // compiler or flag set diverges chaotically after ~1e4 steps: regenerate with it.
 TEST(Golden, ReferenceNumbers) {
   const auto& runs = sweep();

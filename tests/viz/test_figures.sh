@@ -9,7 +9,7 @@
 set -eu
 SRC=$1
 WORK=$2
-PY=/usr/bin/python3  # Debian's interpreter: it sees python3-matplotlib (see TOOLCHAIN.md)
+PY=/usr/bin/python3  # Debian's interpreter: it sees python3-matplotlib (installed by tools/install-deps.sh)
 FIG="$SRC/viz/figures.py"
 PYTHONDONTWRITEBYTECODE=1  # importing figures.py must not leave viz/__pycache__ in the source tree
 export PYTHONDONTWRITEBYTECODE

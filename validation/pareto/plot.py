@@ -24,7 +24,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-GRID_STEP = 0.0025  # axial strain between error samples (0.25%, the grid)
+GRID_STEP = 0.0025  # axial strain between error samples (0.25%)
 BONDS = 7238  # N_p of scenes/small_triaxial.toml (`crumble check`): one bond is 1 / N_p of B_b
 COLUMNS = ["q", "eps_v", "B_b", "B_r", "E_residual", "sigma_1", "sigma_3"]
 
