@@ -38,3 +38,12 @@ if(CRUMBLE_TESTS)
            $<TARGET_FILE:crumble> ${CMAKE_BINARY_DIR}/prepared-test)
   set_tests_properties(prepared PROPERTIES TIMEOUT 600)
 endif()
+
+if(CRUMBLE_TESTS)
+  # SIGKILL at 3 random moments (fixed seed) of the default scene sheared to 1%, each followed by
+  # --resume: the end is bit-identical to the run that never stopped (tools/kill-resume-test.sh).
+  add_test(NAME kill_resume COMMAND ${PROJECT_SOURCE_DIR}/tools/kill-resume-test.sh --kills 3 --seed 1
+           --set stage.shear.axial_strain=0.01 --crumble $<TARGET_FILE:crumble>
+           --work ${CMAKE_BINARY_DIR}/kill-resume-test)
+  set_tests_properties(kill_resume PROPERTIES TIMEOUT 1200)
+endif()

@@ -1,0 +1,88 @@
+#!/usr/bin/env bash
+# SIGKILL at random moments: one run of a scene (default scenes/small_triaxial.toml, the whole
+# test: isotropic compression and shearing) is killed with SIGKILL N times (default 20), each
+# time at a random moment, and each kill is followed by `crumble run --resume`. After every
+# kill the files on disk must be a byte prefix of the uninterrupted run's (no row lost, garbled
+# or written twice), and at the end the state hash (summary.json), history.csv, breaks.csv,
+# psd.csv and final.csv must equal the uninterrupted run's.
+#
+#   tools/kill-resume-test.sh [--kills N] [--seed S] [--scene SCENE] [--set KEY=VALUE ...]
+#       [--crumble PATH] [--work DIR]
+#
+# The run checkpoints every 400 steps (output.checkpoint_every), so a kill loses at most that
+# much work. Each kill waits a random time, uniform between 0.2 s and the uninterrupted run's
+# wall time / N, after the (re)start; a run killed before its first checkpoint starts again
+# from the scene. The moments come from bash's RANDOM seeded with --seed (default: the time),
+# printed so that a failure can be replayed. Exit 0 when all checks pass, 1 otherwise.
+set -u
+REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+KILLS=20
+SEED=$(date +%s)
+SCENE=$REPO/scenes/small_triaxial.toml
+CRUMBLE=$REPO/build/bin/crumble
+WORK=$REPO/build/kill-resume-test
+SETS=()
+usage() { sed -n '2,17p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit "${1:-0}"; }
+die() { echo "kill-resume-test.sh: $*" >&2; exit 2; }
+while (($#)); do
+  case $1 in
+    --kills) KILLS=$2; shift 2 ;;
+    --seed) SEED=$2; shift 2 ;;
+    --scene) SCENE=$2; shift 2 ;;
+    --set) SETS+=(--set "$2"); shift 2 ;;
+    --crumble) CRUMBLE=$2; shift 2 ;;
+    --work) WORK=$2; shift 2 ;;
+    -h|--help) usage 0 ;;
+    *) echo "kill-resume-test.sh: unknown argument '$1'" >&2; usage 2 ;;
+  esac
+done
+[[ $KILLS =~ ^[1-9][0-9]*$ ]] || die "--kills needs a positive integer, got '$KILLS'"
+[[ $SEED =~ ^[0-9]+$ ]] || die "--seed needs a non-negative integer, got '$SEED'"
+[[ -x $CRUMBLE ]] || die "no crumble binary at '$CRUMBLE' (build it, or pass --crumble PATH)"
+[[ -f $SCENE ]] || die "scene '$SCENE' not found"
+SETS+=(--set output.checkpoint_every=400)
+fail() { echo "FAIL: $*"; exit 1; }
+state_hash() { sed -n 's/.*"state_hash": "\([0-9a-f]*\)".*/\1/p' "$1/summary.json" 2>/dev/null; }
+rm -rf "$WORK"; mkdir -p "$WORK"
+files=(history.csv breaks.csv psd.csv final.csv)
+
+t0=$(date +%s.%N)
+"$CRUMBLE" run "$SCENE" --out "$WORK/straight" "${SETS[@]}" > "$WORK/straight.log" 2>&1 || fail "the uninterrupted run failed: $(tail -3 "$WORK/straight.log")"
+wall=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN {print b - a}')
+want=$(state_hash "$WORK/straight")
+[[ -n $want ]] || fail "no state hash in the uninterrupted run's summary"
+RANDOM=$SEED
+echo "kill-resume-test: uninterrupted run ${wall} s, state hash $want; $KILLS kills, seed $SEED"
+
+# Is every file of the killed run a byte prefix of the uninterrupted run's?
+prefix_ok() {
+  local f n
+  for f in history.csv breaks.csv psd.csv; do
+    [[ -f $WORK/killed/$f ]] || continue
+    n=$(stat -c %s "$WORK/killed/$f")
+    cmp -s -n "$n" "$WORK/killed/$f" "$WORK/straight/$f" || { echo "$f"; return 1; }
+  done
+}
+
+kills=0 fresh=0 prefix=0
+while ((kills < KILLS)); do
+  if [[ -f $WORK/killed/checkpoint.bin ]]; then
+    "$CRUMBLE" run "$SCENE" --resume "$WORK/killed" "${SETS[@]}" >> "$WORK/killed.log" 2>&1 &
+  else
+    ((kills == 0)) || fresh=$((fresh + 1))
+    rm -rf "$WORK/killed"
+    "$CRUMBLE" run "$SCENE" --out "$WORK/killed" "${SETS[@]}" >> "$WORK/killed.log" 2>&1 &
+  fi
+  pid=$!
+  delay=$(awk -v r="$RANDOM" -v w="$wall" -v n="$KILLS" 'BEGIN {d = 0.2 + (r / 32767) * (w / n - 0.2); printf "%.2f", d < 0.2 ? 0.2 : d}')
+  sleep "$delay"
+  kill -0 "$pid" 2>/dev/null || { wait "$pid"; fail "the run ended before kill $((kills + 1)) (after ${delay} s): lower --kills"; }
+  kill -KILL "$pid"; wait "$pid" 2>/dev/null
+  kills=$((kills + 1))
+  if bad=$(prefix_ok); then prefix=$((prefix + 1)); else fail "after kill $kills (${delay} s) $bad is not a prefix of the uninterrupted run's"; fi
+  echo "  kill $kills after ${delay} s: files a prefix of the uninterrupted run's"
+done
+"$CRUMBLE" run "$SCENE" --resume "$WORK/killed" "${SETS[@]}" >> "$WORK/killed.log" 2>&1 || fail "the last resume failed: $(tail -3 "$WORK/killed.log")"
+[[ $(state_hash "$WORK/killed") == "$want" ]] || fail "state hash $(state_hash "$WORK/killed") after $kills kills, uninterrupted $want"
+for f in "${files[@]}"; do cmp -s "$WORK/straight/$f" "$WORK/killed/$f" || fail "$f differs after $kills kills and resumes"; done
+echo "kill-resume-test: $kills of $KILLS kills followed by --resume left files that are a prefix of the uninterrupted run's ($prefix of $kills) and the run ended bit-identical (state hash $want, ${files[*]}); $fresh restart(s) from the scene before a first checkpoint"
