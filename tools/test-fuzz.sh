@@ -3,8 +3,9 @@
 # built with clang-14 in build-fuzz/: the scene reader and --set (tests/fuzz/fuzz_scene.cpp) and
 # the checkpoint reader (tests/fuzz/fuzz_checkpoint.cpp). For each, every seed and regression
 # input is run once, then the fuzzer mutates them for FUZZ_SECONDS (default 60) per target.
-# Any crash, hang (an input taking over 10 s), leak, sanitizer report or exception other than
-# SceneError / CheckpointError fails the script; the input that did it is left in
+# Any crash, hang (an input taking over FUZZ_TIMEOUT s, default 10; raise it on a loaded
+# machine, where a starved process can pass 10 s on a fast input), leak, sanitizer report or
+# exception other than SceneError / CheckpointError fails the script; the input that did it is left in
 # build-fuzz/artifacts/<target>/. FUZZ_TARGETS="fuzz_scene" (or fuzz_checkpoint) fuzzes one.
 # Seeds of fuzz_scene: the repository's scenes/, tests/io/scenes, tests/fuzz/seeds, and the same
 # scenes followed by --set strings (NUL-separated, see fuzz_scene.cpp). Seeds of
@@ -44,7 +45,7 @@ for t in $targets; do
   seeds=$b/seeds/$t
   rm -rf $seeds && mkdir -p $seeds $b/corpus/$t $b/artifacts/$t
   if [ $t = fuzz_scene ]; then seed_scenes; else cp tests/fuzz/checkpoints/*.bin $seeds/; fi
-  fuzz="$b/bin/$t -timeout=10 -rss_limit_mb=2048"
+  fuzz="$b/bin/$t -timeout=${FUZZ_TIMEOUT:-10} -rss_limit_mb=2048"
   # Every seed and every input of a bug found before, once each.
   inputs="$(find $seeds $regressions -type f 2>/dev/null | sort)"
   # shellcheck disable=SC2086  # option and input lists split on spaces

@@ -117,6 +117,7 @@ for c in s1e6_mu0.3 s1e6_mu0.5; do
     fail "the gather job does not list $c as not run"
   [[ ! -e $out/$c.log ]] || fail "case $c started although its preparation failed"
 done
+! compgen -G "$out/slurm/crumble-cases_s1e6-*.out" > /dev/null || fail "the array of a failed preparation ran"
 [[ ! -f $out/REPORT.md ]] || fail "a report was written for an unfinished matrix"
 [[ -z $(squeue -h -n crumble-cases_s1e6 -o %i) ]] || fail "the arrays of a failed preparation are still queued"
 
