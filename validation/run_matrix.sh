@@ -7,7 +7,8 @@
 #
 #   validation/run_matrix.sh [--scene SCENE] [--out DIR] [--jobs N] [--frictions "0.2 0.4 0.6 0.8"]
 #       [--stresses "400e3 600e3 800e3 1000e3"] [--uncrushable-stress 400e3|none]
-#       [--set KEY=VALUE ...] [--crumble PATH] [--dry-run]
+#       [--set KEY=VALUE ...] [--prep-set KEY=VALUE ...] [--preparations DIR]
+#       [--crumble PATH] [--dry-run]
 #   validation/run_matrix.sh [the same options] --one CASE     # run (or continue) one case
 #   validation/run_matrix.sh [the same options] --slurm [--wait] [--partition P] [--account A]
 #       [--time LIMIT] [--mem SIZE] [--sbatch-arg ARG ...] [--dry-run]
@@ -16,7 +17,9 @@
 # Folders: DIR/prep_s<stress> (the prepared state, DIR/prep_s<stress>/prepared.bin), then
 # DIR/s<stress>_mu<mu> and DIR/s<stress>_mu<mu>_uncrushable; the log of each is DIR/<name>.log.
 # `--set` options go to every shearing case (not to the preparations), e.g. a shorter
-# stage.shear.axial_strain. Order: the uncrushable stress first, its preparation, then its
+# stage.shear.axial_strain; `--prep-set` options to the preparations and so to every case (a
+# case repeats every key that acted before its prepared state). `--preparations DIR` shears
+# from another matrix folder's finished preparations (linked in) instead of preparing anew. Order: the uncrushable stress first, its preparation, then its
 # cases, while the other stresses are prepared on the free cores.
 # Every run writes a checkpoint every 10 minutes of wall time; a stopped case (Ctrl-C, SIGTERM,
 # a kill, a reboot) continues from its checkpoint next time (--resume), a completed one is never
@@ -50,13 +53,15 @@ CRUMBLE=${CRUMBLE:-$REPO/build/bin/crumble}
 DRY=0
 ONE=""
 EXTRA=()
+PREP_EXTRA=()    # --prep-set: for the preparations, and so for every case sheared from them
+PREPS=""         # --preparations DIR: another matrix folder whose preparations are used
 SLURM=0
 WAIT=0
 GATHER=0
 SBATCH=()        # options for every sbatch
 SIGNAL_BEFORE=120  # seconds before the time limit at which a job is told to checkpoint and requeue
 
-usage() { sed -n '2,43p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit "${1:-0}"; }
+usage() { sed -n '2,47p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit "${1:-0}"; }
 die() { echo "run_matrix.sh: $*" >&2; exit 2; }
 
 while (($#)); do
@@ -68,6 +73,8 @@ while (($#)); do
     --stresses) STRESSES=$2; shift 2 ;;
     --uncrushable-stress) UNC_STRESS=$2; shift 2 ;;
     --set) EXTRA+=(--set "$2"); shift 2 ;;
+    --prep-set) PREP_EXTRA+=(--set "$2"); shift 2 ;;
+    --preparations) PREPS=$2; shift 2 ;;
     --crumble) CRUMBLE=$2; shift 2 ;;
     --one) ONE=$2; shift 2 ;;
     --dry-run) DRY=1; shift ;;
@@ -98,6 +105,19 @@ OUT=$(realpath -m "$OUT")
 if ((!DRY)); then
   [[ -x $CRUMBLE ]] || die "no crumble binary at '$CRUMBLE' (build it, or pass --crumble PATH)"
   mkdir -p "$OUT"
+  # --preparations DIR: each stress's preparation is DIR's, linked in as OUT/prep_s<stress>; it
+  # must have finished there (it is never run through the link).
+  if [[ -n $PREPS ]]; then
+    [[ ${#PREP_EXTRA[@]} == 0 ]] || die "--preparations and --prep-set exclude each other: the preparations are those of $PREPS"
+    PREPS=$(realpath -m "$PREPS")
+    for s in $STRESSES $([[ $UNC_STRESS == none ]] || echo "$UNC_STRESS"); do
+      grep -qs '"status": "prepared"' "$PREPS/prep_s$s/summary.json" && [[ -f $PREPS/prep_s$s/prepared.bin ]] ||
+        die "--preparations $PREPS: prep_s$s has not finished there (no prepared.bin); finish that matrix's preparation first"
+      [[ -e $OUT/prep_s$s ]] || ln -s "$PREPS/prep_s$s" "$OUT/prep_s$s"
+      [[ $(realpath "$OUT/prep_s$s") == "$(realpath "$PREPS/prep_s$s")" ]] ||
+        die "$OUT/prep_s$s is another preparation than $PREPS/prep_s$s; remove it or use another --out"
+    done
+  fi
 fi
 
 # The job list, "name stress mu breakable" (mu and breakable "-" for a preparation), in order.
@@ -140,10 +160,11 @@ args_of() {
   local name stress mu breakable
   read -r name stress mu breakable <<< "$1"
   if [[ $mu == - ]]; then
-    ARGS=(--prepare isotropic --set "stage.isotropic.confining_stress=$stress" --set output.checkpoint_minutes=10)
+    ARGS=(--prepare isotropic --set "stage.isotropic.confining_stress=$stress" "${PREP_EXTRA[@]}"
+          --set output.checkpoint_minutes=10)
   else
-    ARGS=(--set "stage.isotropic.confining_stress=$stress" --set "stage.shear.confining_stress=$stress"
-          --set "stage.shear.friction=$mu")
+    ARGS=(--set "stage.isotropic.confining_stress=$stress" "${PREP_EXTRA[@]}"
+          --set "stage.shear.confining_stress=$stress" --set "stage.shear.friction=$mu")
     [[ $breakable == true ]] || ARGS+=(--set stage.shear.unbreakable_bonds=true)
     ARGS+=("${EXTRA[@]}" --set output.checkpoint_minutes=10)
   fi
@@ -266,7 +287,7 @@ report() {  # the state of every job and what remains
 
 # The options that name this matrix, for the --one and --gather calls of the driver and the jobs.
 MATRIX_ARGS=(--scene "$SCENE_ARG" --out "$OUT" --frictions "$FRICTIONS" --stresses "$STRESSES"
-             --uncrushable-stress "$UNC_STRESS" "${EXTRA[@]}" --crumble "$CRUMBLE")
+             --uncrushable-stress "$UNC_STRESS" "${EXTRA[@]}" "${PREP_EXTRA[@]/--set/--prep-set}" --crumble "$CRUMBLE")
 SLURM_DIR=$OUT/slurm
 
 # The Slurm jobs recorded in DIR/slurm/jobs.txt ("id name" lines) that are still queued or running.
