@@ -67,6 +67,7 @@ if(CRUMBLE_VTK)
   include(cmake/vtk.cmake)
 endif()
 include(cmake/cli.cmake)
+include(cmake/install.cmake)  # cmake --install, find_package(crumble), man pages, cpack -G DEB
 if(CRUMBLE_TESTS)
   include(cmake/viz.cmake)
   include(cmake/validation_bonds.cmake)

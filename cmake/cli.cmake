@@ -11,7 +11,13 @@ execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} describe --always --dirty
 if(NOT CRUMBLE_COMMIT)
   set(CRUMBLE_COMMIT "unknown")
 endif()
-target_compile_definitions(crumble PRIVATE CRUMBLE_COMMIT="${CRUMBLE_COMMIT}")
+# Both commands print the project's version and that commit with --version.
+target_compile_definitions(crumble PRIVATE CRUMBLE_COMMIT="${CRUMBLE_COMMIT}"
+                                           CRUMBLE_VERSION="${PROJECT_VERSION}")
+if(CRUMBLE_VTK)
+  target_compile_definitions(crumble-render PRIVATE CRUMBLE_COMMIT="${CRUMBLE_COMMIT}"
+                                                    CRUMBLE_VERSION="${PROJECT_VERSION}")
+endif()
 target_link_libraries(crumble PRIVATE crumble_engine crumble_io CLI11::CLI11)
 if(CRUMBLE_VTK)
   target_link_libraries(crumble PRIVATE crumble_frames)

@@ -2,6 +2,7 @@
 //
 //   crumble-render FRAME.vtp OUT.png [--color fragment|agglomerate|intact] [--only-broken]
 //                  [--cut x|y|z] [--size WxH]
+//   crumble-render --version
 //
 // Balls are shaded spheres (impostors of their "radius"). Colours:
 //   fragment     the fragment label hashed onto a palette of 20 well-separated colours, so a
@@ -247,15 +248,17 @@ int render(const Options& o) {
 int main(int argc, char** argv) {
   Options o;
   CLI::App app{"crumble-render: render a crumble frame (.vtp) to a PNG, off-screen"};
-  app.add_option("frame", o.frame, "frame file (.vtp)")->required();
-  app.add_option("png", o.png, "output image (.png)")->required();
+  app.set_version_flag("--version", std::string("crumble-render ") + CRUMBLE_VERSION + " (commit " +
+                                        CRUMBLE_COMMIT + ")");
+  app.add_option("frame", o.frame, "frame file (.vtp)")->required()->type_name("FRAME");
+  app.add_option("png", o.png, "output image (.png)")->required()->type_name("PNG");
   app.add_option("--color", o.colour, "ball colours")
       ->check(CLI::IsMember({"fragment", "agglomerate", "intact"}));
   app.add_flag("--only-broken", o.only_broken,
                "only balls of fragments smaller than their agglomerate");
   app.add_option("--cut", o.cut, "remove the half above the mid plane along this axis")
       ->check(CLI::IsMember({"x", "y", "z"}));
-  app.add_option("--size", o.size, "image size WxH in pixels");
+  app.add_option("--size", o.size, "image size WxH in pixels")->type_name("WxH");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -3,6 +3,7 @@
 //                          [--prepare STAGE] [--from PREPARED]
 //   crumble check SCENE.toml [--set KEY=VALUE ...]
 //   crumble analyze FRAME.vtp [--density RHO]
+//   crumble --version
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -420,23 +421,28 @@ int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // the plan reaches a log file before the run starts
   CLI::App app{"crumble: a reference DEM engine for crushable granular materials"};
   app.require_subcommand(1);
+  // The version of the project and the commit the binary was configured from.
+  app.set_version_flag("--version", std::string("crumble ") + CRUMBLE_VERSION + " (commit " + CRUMBLE_COMMIT + ")");
   std::string scene, out, frame, resume, prepare, from;
   std::vector<std::string> sets;
   double density = 2600.0;
   CLI::App* run = app.add_subcommand("run", "run a scene");
-  run->add_option("scene", scene, "scene file (TOML)")->required();
-  run->add_option("--out", out, "output folder (default out/<scene name>)");
-  run->add_option("--set", sets, "override a scene key: KEY=VALUE (TOML value)");
-  run->add_option("--resume", resume, "continue the run in DIR from its last checkpoint (same scene and --set)");
-  run->add_option("--prepare", prepare, "stop at the end of stage STAGE and save the state as DIR/prepared.bin");
+  run->add_option("scene", scene, "scene file (TOML)")->required()->type_name("FILE");
+  run->add_option("--out", out, "output folder (default out/<scene name>)")->type_name("DIR");
+  run->add_option("--set", sets, "override a scene key: KEY=VALUE (TOML value)")->type_name("KEY=VALUE");
+  run->add_option("--resume", resume, "continue the run in DIR from its last checkpoint (same scene and --set)")
+      ->type_name("DIR");
+  run->add_option("--prepare", prepare, "stop at the end of stage STAGE and save the state as DIR/prepared.bin")
+      ->type_name("STAGE");
   run->add_option("--from", from, "start after the stage a prepared state (FILE, from --prepare) was saved at; "
-                                  "--set may change [output] and the later stages");
+                                  "--set may change [output] and the later stages")
+      ->type_name("FILE");
   CLI::App* check = app.add_subcommand("check", "validate a scene and print what it resolves to");
-  check->add_option("scene", scene, "scene file (TOML)")->required();
-  check->add_option("--set", sets, "override a scene key: KEY=VALUE (TOML value)");
+  check->add_option("scene", scene, "scene file (TOML)")->required()->type_name("FILE");
+  check->add_option("--set", sets, "override a scene key: KEY=VALUE (TOML value)")->type_name("KEY=VALUE");
   CLI::App* analyze = app.add_subcommand("analyze", "fragments, PSD and sizes of a VTK frame");
-  analyze->add_option("frame", frame, "frame file (.vtp)")->required();
-  analyze->add_option("--density", density, "ball density for masses, kg/m^3 (default 2600)");
+  analyze->add_option("frame", frame, "frame file (.vtp)")->required()->type_name("FILE");
+  analyze->add_option("--density", density, "ball density for masses, kg/m^3 (default 2600)")->type_name("RHO");
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run) return cmd_run(scene, out, sets, resume, prepare, from);
