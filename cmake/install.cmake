@@ -131,12 +131,15 @@ set(CRUMBLE_PACKAGE_MAINTAINER "crumble maintainers" CACHE STRING
 set(CPACK_PACKAGE_NAME crumble)
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "deterministic DEM engine for crushable granular materials")
-set(CPACK_PACKAGE_DESCRIPTION "crumble simulates crushable agglomerates of bonded balls with \
-the discrete element method: a scene file describes the specimen and the test (isotropic \
-compression, triaxial shear), and a run writes stresses, strains, breakage and an exact energy \
-ledger. Runs are deterministic and bit-identical across machines. The package holds the \
-commands crumble and crumble-render, the scenes, the figure script and the engine as a static \
-C++ library with its CMake package.")
+# The long description, one line per line of the control file.
+string(JOIN "\n" CPACK_PACKAGE_DESCRIPTION
+  "crumble simulates crushable agglomerates of bonded balls with the discrete element"
+  "method: a scene file describes the specimen and the test (isotropic compression,"
+  "triaxial shear), and a run writes stresses, strains, breakage and an exact energy"
+  "ledger. Runs are deterministic and bit-identical across machines."
+  ""
+  "The package holds the commands crumble and crumble-render, the scenes, the figure"
+  "script and the engine as a static C++ library with its CMake package.")
 set(CPACK_PACKAGE_CONTACT ${CRUMBLE_PACKAGE_MAINTAINER})
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_GENERATOR DEB)
