@@ -1,5 +1,5 @@
 # crumble: a deterministic serial DEM engine for crushable agglomerates.
-# Flags follow ../shared/TOOLCHAIN.md: -O2, no -march, -ffp-contract=off (bit-identical results
+# Flags: -O2, no -march, -ffp-contract=off (bit-identical results
 # across machines), never fast-math. Every source and test is listed by name in cmake/*.cmake.
 cmake_minimum_required(VERSION 3.25)
 project(crumble VERSION 0.1 LANGUAGES CXX)
@@ -12,7 +12,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O2")
 set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g")
-# -fno-math-errno -fno-trapping-math are value-neutral (identical results, TOOLCHAIN.md): they let
+# -fno-math-errno -fno-trapping-math are value-neutral (identical results): they let
 # sqrt compile to one instruction instead of a call guarded for errno.
 add_compile_options(-ffp-contract=off -fno-math-errno -fno-trapping-math -Wall -Wextra)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -1,5 +1,5 @@
 #!/bin/sh
-# Installs everything crumble needs on Debian 12 (as root; ../shared/TOOLCHAIN.md's line).
+# Installs everything crumble needs on Debian 12 (as root).
 # About 60 s on a fresh machine, under 1 s when everything is present. clang-14 and
 # libclang-rt-14-dev (libFuzzer and the sanitizer runtimes, only recommended by clang-14's
 # libclang-common-14-dev) build tools/test-fuzz.sh's fuzzer. man-db and bsdextrautils (man -l,

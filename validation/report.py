@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""validation/REPORT.md from crumble run folders: the paper's figures and its 12 claims (issue 6).
+"""validation/REPORT.md from crumble run folders: the paper's figures and its 12 claims.
 
     /usr/bin/python3 validation/report.py RUNS_DIR [--out validation/REPORT.md]
         [--figures-dir validation/figures] [--scene-of RUN=SCENE ...]
@@ -411,7 +411,7 @@ def claim9(runs, unc):
         ok &= good
         parts.append(f"mu {r.mu:g}: dE_f {mj(ef)}, d(E_c+E_pb+E_k) {mj(stored)}, dE_d {mj(ed)}, dE_w {mj(ew)}"
                      + (" (ok)" if good else " (no)"))
-    note = "" if ok else "local damping (0.7, SPEC 1; the paper states none) takes a large share of the work"
+    note = "" if ok else "local damping (0.7, MODEL (4); the paper states none) takes a large share of the work"
     return "increments from 3% to the end: " + "; ".join(parts), verdict(ok), note
 
 

@@ -4,7 +4,7 @@
 
 namespace crumble {
 
-// Positions at step n, velocities and spins at the half step n-1/2 (leapfrog, SPEC 1).
+// Positions at step n, velocities and spins at the half step n-1/2 (leapfrog, MODEL (2)-(3)).
 struct PairKinematics {
   Vec3 xi, xj;  // m
   Vec3 vi, vj;  // m/s

@@ -1,4 +1,4 @@
-// Divergence detection (issue 7): the tests advance() runs to stop a run within a few steps of
+// Divergence detection (MODEL section 8): the tests advance() runs to stop a run within a few steps of
 // a numerical blow-up, as pure functions the tests call directly. Each is cheap: O(1), or O(1)
 // per ball-wall pair (a short list), or one comparison per ball in a loop the step runs anyway;
 // the ball-ball overlap test reads stored contact forces, every kOverlapStride steps.
@@ -32,7 +32,7 @@ struct Diverged : std::runtime_error {
 
 // Overlap limit, fraction of the smaller radius, over the deepest overlap the stage started
 // with: sound linear-contact runs keep overlaps to a few percent of r, but a generated specimen
-// starts with overlaps between agglomerates up to about 1.25 r (SPEC 4; `crumble check` prints
+// starts with overlaps between agglomerates up to about 1.25 r (MODEL section 4; `crumble check` prints
 // it), which its preparation stage pushes apart. So an overlap may grow by half a radius past
 // the deepest one at the stage start (at least half a radius in all) before the run stops: a
 // ball sinking into another or into a wall by less than a radius per step is caught here.
@@ -64,7 +64,7 @@ inline bool overlap_too_deep(double Un, double r_small, double limit) { return U
 inline bool beyond_wall(double centre_gap, double r) { return centre_gap < -r; }
 
 // Energy put in since the ledger's reference (stage start): what was stored then plus the
-// works of walls, fixed balls, gravity and applied loads, J. By SPEC 7, E_k = input - stored -
+// works of walls, fixed balls, gravity and applied loads, J. By MODEL (56), E_k = input - stored -
 // dissipated + residual <= input + residual, since stored and dissipated terms are >= 0 (for
 // the time-centred E_k only up to the swing below).
 inline double energy_input(const EnergyLedger& E) {

@@ -93,7 +93,7 @@ void update_neighbors(Simulation& sim, bool force) {
 
 double critical_time_step(const Scene& s) {
   const std::size_t N = s.size();
-  // SPEC 1: K_tran sums the normal (or, if larger, shear) stiffnesses of a ball's contacts and
+  // MODEL (6): K_tran sums the normal (or, if larger, shear) stiffnesses of a ball's contacts and
   // bonds; K_rot the bond rotational stiffnesses plus Ks R^2 of contacts and ks_bar A R^2 of
   // bonds (a bond's shear force also resists rotation through the arm R). Candidate pairs are
   // counted as contacts, so contacts that form during the stage are already covered.
@@ -216,13 +216,13 @@ void contact_pass(Scene& s, EnergyLedger& E) {
 // The intact bonds W at a time through the W-lane kernel (core/lanes.hpp), the last few one
 // at a time; the outcomes are applied in bond order, so the sums onto each ball are those of
 // a one-at-a-time loop, bit for bit (bond_parallel_steps). The arrays are read through local
-// pointers: through the Scene, g++ reloads them at every bond (validation/bench/README.md,
-// session 4, has what each of these choices saved).
+// pointers: through the Scene, g++ reloads them at every bond (CHANGELOG.md, the four-lane
+// entry, has what each of these choices saved).
 template <class L>
 void bond_pass(Simulation& sim) {
   constexpr int W = L::width;
   Scene& s = sim.scene;
-  // The laws under the current stage: a stage may hold breakage off (SPEC 5).
+  // The laws under the current stage: a stage may hold breakage off (MODEL section 5).
   std::vector<BondParams>& law = sim.bond_params_now;
   law.assign(s.bond_params.begin(), s.bond_params.end());  // no allocation after the first step
   for (BondParams& q : law) q.breakable = q.breakable && !s.suspend_breakage;
@@ -441,7 +441,7 @@ struct BallSums {
 
 // One ball of advance, alone: a free ball through integrate_free, a held one (kFix bits) with
 // its given velocity, the agent holding it doing the work the pair forces do not get back
-// (SPEC 7). Its terms join the sums in the order translation, rotation.
+// (MODEL (51)). Its terms join the sums in the order translation, rotation.
 void integrate_one(Scene& s, std::size_t a, BallSums& sum, bool book, bool rotation, bool weightless) {
   const double dt = s.dt;
   const Vec3 weight = weightless ? Vec3::Zero() : Vec3(s.gravity / s.inv_m[a] / s.density_scaling);
@@ -554,7 +554,7 @@ void advance(Simulation& sim) {
   EnergyLedger& E = sim.ledger;
   const double dt = s.dt;
   const std::size_t N = s.size();
-  // A stage starts (or the run): decide what this stage needs (issue 7).
+  // A stage starts (or the run): decide what this stage needs.
   if (sim.restart_ledger) {
     sim.rotation = !sim.allow_skips || can_spin(s);
     sim.overlap_limit = overlap_limit(deepest_overlap(s));

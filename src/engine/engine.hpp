@@ -1,4 +1,4 @@
-// One explicit time step as a short list of free functions (SPEC 1-3, 7).
+// One explicit time step as a short list of free functions (MODEL sections 1-3, 7).
 #pragma once
 #include <vector>
 
@@ -9,7 +9,7 @@
 
 namespace crumble {
 
-// One broken bond (SPEC 3): written to breaks.csv.
+// One broken bond (MODEL (28), (29)): written to breaks.csv.
 struct BreakRecord {
   std::int64_t step;
   double time;      // s
@@ -37,7 +37,7 @@ struct Simulation {
   // Set by a stage: restart the ledger at the end of this step. A new simulation starts it at
   // the end of its first step, so the divergence test always has a reference.
   bool restart_ledger = true;
-  // Skips (issue 7): parts of the step a scene cannot need. Each skipped part would contribute
+  // Skips: parts of the step a scene cannot need. Each skipped part would contribute
   // exactly nothing; false computes everything (the tests compare the two).
   bool allow_skips = true;
   bool rotation = true;  // integrate spins: decided from can_spin() when the ledger restarts
@@ -63,7 +63,7 @@ void refresh_pair_friction(Scene& s);
 // allowed by the skin since the last rebuild; keeps the stored springs of surviving pairs.
 void update_neighbors(Simulation& sim, bool force = false);
 
-// Critical time step of SPEC 1 over the current candidate pairs, bonds and walls, s.
+// Critical time step of MODEL (6)-(7) over the current candidate pairs, bonds and walls, s.
 double critical_time_step(const Scene& s);
 
 // The instruction sets the pair and ball kernels run on (core/lanes.hpp): two pairs (balls)

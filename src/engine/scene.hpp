@@ -1,4 +1,4 @@
-// Scene: the runtime state of a simulation as plain arrays (SPEC 1-3). Balls are a structure
+// Scene: the runtime state of a simulation as plain arrays (MODEL sections 1-3). Balls are a structure
 // of arrays indexed by ball; pairs, bonds and walls are vectors of small structs, stored with
 // i < j and sorted by (i, j) so every loop runs in one fixed order (determinism).
 #pragma once
@@ -74,7 +74,7 @@ struct Scene {
   double time = 0.0;            // s
   std::int64_t step = 0;
 
-  // Friction that the current stage gives ball-ball contacts (SPEC 5); negative: min(mu_i, mu_j).
+  // Friction that the current stage gives ball-ball contacts (MODEL section 5); negative: min(mu_i, mu_j).
   double stage_friction = -1.0;
   double stage_intra_friction = -1.0;
   // Set by a stage with unbreakable_bonds: bonds deform but cannot break.

@@ -1,5 +1,5 @@
 // From the validated SceneSpec to the runtime Simulation: explicit balls, bonds and walls, or
-// the generated specimen of SPEC 4 inside six box walls.
+// the generated specimen of MODEL section 4 inside six box walls.
 #pragma once
 #include <string>
 

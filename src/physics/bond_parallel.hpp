@@ -1,9 +1,9 @@
-// Parallel bond of Potyondy & Cundall (2004) as in PFC 4 (SPEC section 3): a disc of cement of
+// Parallel bond of Potyondy & Cundall (2004) as in PFC 4 (MODEL section 3): a disc of cement of
 // radius Rb = lambda min(Ri, Rj) glued to both balls, carrying a normal force, a shear force, a
 // twisting moment and a bending moment that grow incrementally with the relative motion of the
 // two balls, and breaking for good when its peak tensile or shear stress reaches the strength.
 //
-// Conventions (SPEC 2, 3): i < j; n = (xj - xi)/|xj - xi| points from i to j; the bond acts at
+// Conventions (MODEL section 0, (23)): i < j; n = (xj - xi)/|xj - xi| points from i to j; the bond acts at
 // the contact point xc = xi + (Ri + g/2) n, g = |xj - xi| - Ri - Rj, whether or not the balls
 // overlap. Stored quantities are those acting on j: F = -Fbn n + Fbs, Mj = Mbn n + Mbs; i gets
 // the opposite force and moment, so Newton's third law holds by construction. The kernel is
@@ -54,7 +54,7 @@ struct BondState {
                                // for the break log, but they no longer act
 };
 
-// Which criterion of SPEC 3 broke the bond (tensile is checked first).
+// Which criterion of MODEL (28) broke the bond (tensile is checked first).
 enum class BreakMode : std::uint8_t { none, tensile, shear };
 
 // PairKinematics (core/pair_kinematics.hpp): positions at step n, v and w at n - 1/2.
@@ -68,7 +68,7 @@ struct BondResult {
 
 inline constexpr double bond_pi = 3.14159265358979323846;
 
-// A stress-free bond between two balls at xi and xj (SPEC 3: "created stress-free").
+// A stress-free bond between two balls at xi and xj (MODEL (22)).
 inline BondState make_bond(const Vec3& xi, const Vec3& xj, double Ri, double Rj,
                            double lambda) {
   BondState s;
@@ -85,18 +85,18 @@ inline BondState make_bond(const Vec3& xi, const Vec3& xj, double Ri, double Rj,
   return s;
 }
 
-// Pa: largest normal stress on the bond's rim, tension positive (SPEC 3): Fbn / A + |Mbs| Rb / I.
+// Pa: largest normal stress on the bond's rim, tension positive (MODEL (27)): Fbn / A + |Mbs| Rb / I.
 inline double bond_sigma_max(const BondState& s) {
   return s.Fbn * s.inv_A + s.Mbs.norm() * s.Rb_by_I;
 }
 
-// Pa: largest shear stress on the bond's rim (SPEC 3): |Fbs| / A + |Mbn| Rb / J.
+// Pa: largest shear stress on the bond's rim (MODEL (27)): |Fbs| / A + |Mbn| Rb / J.
 inline double bond_tau_max(const BondState& s) {
   const double Mbn_abs = s.Mbn < 0.0 ? -s.Mbn : s.Mbn;
   return s.Fbs.norm() * s.inv_A + Mbn_abs * s.Rb_by_J;
 }
 
-// J: elastic energy stored in one bond (SPEC 7, E_bond term); 0 for a broken bond, which
+// J: elastic energy stored in one bond (MODEL (55)); 0 for a broken bond, which
 // stores nothing (its energy was booked as released at the step it broke).
 inline double bond_energy(const BondParams& p, const BondState& s) {
   if (!s.intact) return 0.0;
@@ -124,14 +124,14 @@ struct BondLanesStep {
   V3<T> dUs, dTs;        // m, rad: this step's sliding and bending
 };
 
-// One step of the bond (SPEC 3). Order: new frame, rotation of the stored shear force and
+// One step of the bond (MODEL (23)-(27)). Order: new frame, rotation of the stored shear force and
 // bending moment onto it, increments from the relative motion over the step, forces, and the
 // stresses for the failure check that bond_parallel_step makes.
 template <class T>
 inline BondLanesStep<T> bond_lanes_step(BondLanes<T>& s, const PairLanes<T>& k, double dt) {
   using std::abs;
   BondLanesStep<T> out;
-  // Frame at step n (SPEC 2). |xj - xi| > 0: bonded balls are never concentric.
+  // Frame at step n (MODEL (23)). |xj - xi| > 0: bonded balls are never concentric.
   const V3<T> d = k.xj - k.xi;
   const T L = norm(d);  // m
   const V3<T> n = d * (T(1.0) / L);
@@ -147,7 +147,7 @@ inline BondLanesStep<T> bond_lanes_step(BondLanes<T>& s, const PairLanes<T>& k, 
   s.Mbs = rotate_onto_plane(s.Mbs, s.n, n, twist);
   s.n = n;
 
-  // Relative motion over the step (SPEC 3), resolved on the frame at the middle of the step:
+  // Relative motion over the step (MODEL (24)), resolved on the frame at the middle of the step:
   // v(n-1/2) dt moved the balls between the frames of steps n-1 and n, and leapfrog gives the
   // mid-step centre line exactly, d_mid = (d(n) + d(n-1))/2 = d - dt/2 (vj - vi). Resolved on
   // the end-of-step frame instead, a rigidly turning bond opens by L (w dt)^2 / 2 per step, the
@@ -173,17 +173,17 @@ inline BondLanesStep<T> bond_lanes_step(BondLanes<T>& s, const PairLanes<T>& k, 
   out.dUs = onto_end_plane((V - Vn * n_mid) * T(dt));  // m, sliding of j
   out.dTs = onto_end_plane(dTheta - out.dTn * n_mid);  // rad, bending
 
-  // Increments (SPEC 3): each resists its own motion.
+  // Increments (MODEL (25)): each resists its own motion.
   s.Fbn = s.Fbn + s.kn_A * out.dUn;
   s.Fbs = s.Fbs - s.ks_A * out.dUs;
   s.Mbn = s.Mbn - s.ks_J * out.dTn;
   s.Mbs = s.Mbs - s.kn_I * out.dTs;
 
-  // Rim stresses (SPEC 3, as bond_sigma_max and bond_tau_max).
+  // Rim stresses (MODEL (27), as bond_sigma_max and bond_tau_max).
   out.sigma_max = s.Fbn * s.inv_A + norm(s.Mbs) * s.Rb_by_I;
   out.tau_max = norm(s.Fbs) * s.inv_A + abs(s.Mbn) * s.Rb_by_J;
 
-  // Force and moment on j, and their reactions on i (SPEC 3): tension pulls j back towards i.
+  // Force and moment on j, and their reactions on i (MODEL (26)): tension pulls j back towards i.
   out.Fj = -s.Fbn * n + s.Fbs;         // N, on j
   const V3<T> Mj = s.Mbn * n + s.Mbs;  // N m, on j
   out.Tj = cross(rj, out.Fj) + Mj;
@@ -254,7 +254,7 @@ struct BondStepSpill {
 };
 
 // The failure check and the result of one bond's step (s already updated by bond_lanes_step).
-// Failure (SPEC 3) is checked after the update, tensile first; a bond that fails carries
+// Failure (MODEL (28)) is checked after the update, tensile first; a bond that fails carries
 // nothing this step.
 inline bool bond_fails(const BondParams& p, double sigma_max, double tau_max) {
   return p.breakable && (sigma_max >= p.sigma_c || tau_max >= p.tau_c);
@@ -263,7 +263,7 @@ inline BondResult bond_outcome(const BondParams& p, BondState& s, const BondLane
   BondResult out{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), BreakMode::none, 0.0};
   if (bond_fails(p, r.sigma_max, r.tau_max)) {
     out.broke = r.sigma_max >= p.sigma_c ? BreakMode::tensile : BreakMode::shear;
-    // Released energy (SPEC 7), booked as E_bond_released by the caller: the bond's energy
+    // Released energy (MODEL (29)), booked as E_bond_released by the caller: the bond's energy
     // at the middle of the step in which it broke, E_new + 1/2 F_new . d (d: this step's
     // increments, F.d = -Fbn dUn + Fbs.dUs + Mbn dTn + Mbs.dTs). The ledger books the balls'
     // work over [n-1, n] trapezoidally and the broken bond applies nothing at n, so this is

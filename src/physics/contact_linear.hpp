@@ -1,4 +1,4 @@
-// PFC 4 linear contact model (SPEC 2): normal spring Kn, incremental shear spring Ks with
+// PFC 4 linear contact model (MODEL section 2): normal spring Kn, incremental shear spring Ks with
 // Coulomb slip. Pure functions: the engine calls them per pair per step, tests call them
 // directly. Sign convention: forces returned are those ON j (ball-ball) or ON the ball (wall);
 // i (or the wall) receives the opposite, so Newton's third law holds by construction.
@@ -32,7 +32,7 @@ struct ContactState {
 // for several).
 // Un: overlap (> 0); dUs: shear displacement increment of j relative to i in the new plane (m);
 // Fs_rot: the stored shear force already carried onto the new plane.
-// Friction dissipation (SPEC 7): with the slip part dUs_slip = dUs - dUs_elastic and
+// Friction dissipation (MODEL (19)): with the slip part dUs_slip = dUs - dUs_elastic and
 // dUs_elastic = -(Fs_new - Fs_rot)/Ks, E_f = -1/2 (Fs_rot + Fs_new) . dUs_slip, which closes
 // the energy balance exactly for the trapezoidal work of the shear force. It can come out
 // negative only in a step whose shear increment exceeds both the old and the new sliding
@@ -227,7 +227,7 @@ inline WallForce contact_wall_step(const LinearContactParams& p, ContactState& s
   return {F, arm.cross(F), slip};
 }
 
-// Stored elastic energy of a contact (SPEC 7 E_strain term), J.
+// Stored elastic energy of a contact (MODEL (54)), J.
 inline double contact_energy(const LinearContactParams& p, const ContactState& s) {
   return 0.5 * (s.Fn * s.Fn / p.Kn + s.Fs.squaredNorm() / p.Ks);
 }

@@ -1,4 +1,4 @@
-// Local (non-viscous, Cundall) damping, SPEC 1: per component k,
+// Local (non-viscous, Cundall) damping, MODEL (4): per component k,
 //   Fd_k = -alpha |F_k| sign(v_k),
 // with v taken at the half step n-1/2 (PFC's choice: the velocity the step starts from).
 // It opposes the motion component by component, so Fd . v <= 0: it never adds energy.

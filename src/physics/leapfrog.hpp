@@ -1,5 +1,5 @@
-// The leapfrog update of a free ball (SPEC 1) with local damping, and the ball's terms of the
-// energy ledger (SPEC 7) over [n-1, n]:
+// The leapfrog update of a free ball (MODEL (2)-(4)) with local damping, and the ball's terms of the
+// energy ledger (MODEL (49)-(53)) over [n-1, n]:
 //   v(n+1/2) = v(n-1/2) + dt / m (F + F_body + Fd),   Fd = local_damping(alpha, F + F_body, v(n-1/2)),
 //   dx = dt v(n-1/2) (the move over [n-1, n]),
 //   damping work booked trapezoidally: 1/2 (Fd(n-1) + Fd(n)) . dx,  body work F_body . dx,

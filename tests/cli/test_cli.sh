@@ -1,5 +1,5 @@
 #!/bin/sh
-# CLI contract (SPEC 8): clear errors with non-zero exits, `check` prints the plan, a SIGTERM
+# CLI contract: clear errors with non-zero exits, `check` prints the plan, a SIGTERM
 # stops a run cleanly (exit 130) with complete rows and a summary.
 #   test_cli.sh SOURCE_DIR CRUMBLE_BINARY WORK_DIR
 set -u
@@ -27,7 +27,7 @@ grep -q "/proc/crumble-cannot" "$work/out" || fail "unwritable folder message do
 "$crumble" check "$src/scenes/paper_triaxial.toml" > "$work/out" 2>&1 || fail "check paper_triaxial failed"
 grep -q "^balls *28662" "$work/out" || fail "paper scene does not have 28662 balls"
 
-# The shared free scene runs and writes every file.
+# The two-ball scene runs and writes every file.
 "$crumble" run "$src/scenes/two_ball_impact.toml" --out "$work/impact" > "$work/out" 2>&1 || fail "two_ball_impact run failed"
 for f in history.csv summary.json final.csv breaks.csv psd.csv; do
   [ -s "$work/impact/$f" ] || fail "run did not write $f"

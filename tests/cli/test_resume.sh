@@ -1,5 +1,5 @@
 #!/bin/sh
-# Checkpoint and restart for real (issue 8): a crushing triaxial run killed with SIGKILL twice
+# Checkpoint and restart for real: a crushing triaxial run killed with SIGKILL twice
 # and resumed each time ends with the same state hash as the run that never stopped, and its
 # history, breaks, PSD, final state and frame list are byte for byte the same (no row lost or
 # written twice). A SIGTERM writes a checkpoint that resumes too. Bad resumes are refused.

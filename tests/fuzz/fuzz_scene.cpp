@@ -1,4 +1,4 @@
-// libFuzzer target over the strict scene reader and the --set parser (issue 8). Every input
+// libFuzzer target over the strict scene reader and the --set parser. Every input
 // must either be refused with a SceneError or give a SceneSpec that holds what the engine
 // trusts it to (scene_spec.hpp); any other exception escaping (libFuzzer reports the
 // std::terminate as a deadly signal), a broken invariant (abort), a crash, a hang or a
