@@ -46,7 +46,7 @@ for t in $targets; do
   rm -rf $seeds && mkdir -p $seeds $b/corpus/$t $b/artifacts/$t
   if [ $t = fuzz_scene ]; then seed_scenes; else cp tests/fuzz/checkpoints/*.bin $seeds/; fi
   fuzz="$b/bin/$t -timeout=${FUZZ_TIMEOUT:-10} -rss_limit_mb=2048"
-  # Every seed and every input of a bug found before, once each.
+  # Every seed and every input of a bug found before ($regressions, if any), once each.
   inputs="$(find $seeds $regressions -type f 2>/dev/null | sort)"
   # shellcheck disable=SC2086  # option and input lists split on spaces
   $fuzz $opts $inputs 2>$b/replay-$t.log || { cat $b/replay-$t.log; exit 1; }

@@ -25,6 +25,7 @@ rm -rf "$work"; mkdir -p "$work"
 fail() { echo "FAIL: $*"; exit 1; }
 rm_sh=$src/validation/run_matrix.sh
 sinfo -h > /dev/null 2>&1 || fail "no Slurm answers at $SLURM_CONF: start one with tools/local-slurm.sh start"
+[[ $(sinfo -h -o %c) == "$(nproc)" ]] || fail "the Slurm node offers $(sinfo -h -o %c) CPUs, this machine has $(nproc)"
 field() { sed -n "s/.*\"$2\": \"\([0-9a-f]*\)\".*/\1/p" "$1/summary.json" | head -n1; }
 # until_true SECONDS WHAT COMMAND...: polls COMMAND every 0.2 s.
 until_true() {
@@ -73,10 +74,13 @@ interrupt() {  # interrupt TASK CASE HOW...: when CASE shears, HOW; then let the
   local task=${array}_$1 dir=$out/$2
   shift 2
   until_true 1800 "shearing rows of $dir" grep -qs ',shear,' "$dir/history.csv"
+  [[ $(squeue -h -j "$task" -o %C) == 1 ]] || fail "$task holds $(squeue -h -j "$task" -o %C) CPUs, not one"
   "$@" "$task" || fail "$* $task failed"
   until_true 120 "$task to be requeued" pending "$task"
-  # Slurm holds a requeued job back for two minutes; the test lets it start at once.
-  scontrol update jobid="$task" StartTime=now || fail "could not release the requeued job $task"
+  # Slurm holds a requeued job back for two minutes; the test lets it start in 5 s (at once, it
+  # can reach the node within the second its last run ended there and be refused, "Job
+  # credential revoked").
+  scontrol update jobid="$task" StartTime=now+5 || fail "could not release the requeued job $task"
 }
 interrupt 0 s400e3_mu0.2 scancel --batch --signal=USR1
 interrupt 1 s400e3_mu0.4 scontrol requeue
@@ -122,7 +126,7 @@ done
 [[ -z $(squeue -h -n crumble-cases_s1e6 -o %i) ]] || fail "the arrays of a failed preparation are still queued"
 
 cp "$prep/checkpoint.bin" "$work/saved.bin"
-ln -s /dev/full "$prep/checkpoint.bin.tmp"
+ln -sfn /dev/full "$prep/checkpoint.bin.tmp"  # over a temporary file the SIGKILL may have left
 "$rm_sh" "${m2[@]}" --out "$out" --one prep_s1e6 > "$work/full.out" 2>&1; code=$?
 [[ $code == 4 ]] || fail "a full disk gave exit $code (want 4)"
 grep -q "checkpoint.bin.tmp.*No space left" "$out/prep_s1e6.log" || fail "the disk-full message does not name the file"
