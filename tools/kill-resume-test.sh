@@ -10,10 +10,13 @@
 #       [--crumble PATH] [--work DIR]
 #
 # The run checkpoints every 400 steps (output.checkpoint_every), so a kill loses at most that
-# much work. Each kill waits a random time, uniform between 0.2 s and the uninterrupted run's
-# wall time / N, after the (re)start; a run killed before its first checkpoint starts again
-# from the scene. The moments come from bash's RANDOM seeded with --seed (default: the time),
-# printed so that a failure can be replayed. Exit 0 when all checks pass, 1 otherwise.
+# much work. The moments are N steps drawn uniformly between 2% and 95% of the uninterrupted
+# run's last history row, in increasing order: kill k comes as soon as the killed run's
+# history.csv reaches step k (wherever the run then is: stepping, writing a row or a checkpoint,
+# or still starting), so they spread over the whole run whatever the load of the machine. A run
+# killed before its first checkpoint starts again from the scene. The steps come from bash's
+# RANDOM seeded with --seed (default: the time), printed so that a failure can be replayed.
+# Exit 0 when all checks pass, 1 otherwise.
 set -u
 REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 KILLS=20
@@ -22,7 +25,7 @@ SCENE=$REPO/scenes/small_triaxial.toml
 CRUMBLE=$REPO/build/bin/crumble
 WORK=$REPO/build/kill-resume-test
 SETS=()
-usage() { sed -n '2,17p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit "${1:-0}"; }
+usage() { sed -n '2,20p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit "${1:-0}"; }
 die() { echo "kill-resume-test.sh: $*" >&2; exit 2; }
 while (($#)); do
   case $1 in
@@ -46,13 +49,17 @@ state_hash() { sed -n 's/.*"state_hash": "\([0-9a-f]*\)".*/\1/p' "$1/summary.jso
 rm -rf "$WORK"; mkdir -p "$WORK"
 files=(history.csv breaks.csv psd.csv final.csv)
 
-t0=$(date +%s.%N)
 "$CRUMBLE" run "$SCENE" --out "$WORK/straight" "${SETS[@]}" > "$WORK/straight.log" 2>&1 || fail "the uninterrupted run failed: $(tail -3 "$WORK/straight.log")"
-wall=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN {print b - a}')
 want=$(state_hash "$WORK/straight")
 [[ -n $want ]] || fail "no state hash in the uninterrupted run's summary"
+# The step of the last row of a history.csv (first column; a row being written reads smaller).
+last_step() { tail -n 1 "$1/history.csv" 2>/dev/null | cut -d, -f1; }
+total=$(last_step "$WORK/straight")
 RANDOM=$SEED
-echo "kill-resume-test: uninterrupted run ${wall} s, state hash $want; $KILLS kills, seed $SEED"
+targets=()
+for ((k = 0; k < KILLS; k++)); do targets+=("$(awk -v r="$RANDOM" -v t="$total" 'BEGIN {printf "%d", t * (0.02 + 0.93 * r / 32767)}')"); done
+mapfile -t targets < <(printf '%s\n' "${targets[@]}" | sort -n)
+echo "kill-resume-test: uninterrupted run of $total steps, state hash $want; $KILLS kills, seed $SEED, at steps ${targets[*]}"
 
 # Is every file of the killed run a byte prefix of the uninterrupted run's?
 prefix_ok() {
@@ -74,13 +81,15 @@ while ((kills < KILLS)); do
     "$CRUMBLE" run "$SCENE" --out "$WORK/killed" "${SETS[@]}" >> "$WORK/killed.log" 2>&1 &
   fi
   pid=$!
-  delay=$(awk -v r="$RANDOM" -v w="$wall" -v n="$KILLS" 'BEGIN {d = 0.2 + (r / 32767) * (w / n - 0.2); printf "%.2f", d < 0.2 ? 0.2 : d}')
-  sleep "$delay"
-  kill -0 "$pid" 2>/dev/null || { wait "$pid"; fail "the run ended before kill $((kills + 1)) (after ${delay} s): lower --kills"; }
+  target=${targets[kills]}
+  until s=$(last_step "$WORK/killed"); [[ $s =~ ^[0-9]+$ ]] && ((s >= target)); do
+    kill -0 "$pid" 2>/dev/null || { wait "$pid"; fail "the run ended before step $target (kill $((kills + 1))): $(tail -2 "$WORK/killed.log")"; }
+    sleep 0.05
+  done
   kill -KILL "$pid"; wait "$pid" 2>/dev/null
   kills=$((kills + 1))
-  if bad=$(prefix_ok); then prefix=$((prefix + 1)); else fail "after kill $kills (${delay} s) $bad is not a prefix of the uninterrupted run's"; fi
-  echo "  kill $kills after ${delay} s: files a prefix of the uninterrupted run's"
+  if bad=$(prefix_ok); then prefix=$((prefix + 1)); else fail "after kill $kills (step $target) $bad is not a prefix of the uninterrupted run's"; fi
+  echo "  kill $kills at step $target: files a prefix of the uninterrupted run's"
 done
 "$CRUMBLE" run "$SCENE" --resume "$WORK/killed" "${SETS[@]}" >> "$WORK/killed.log" 2>&1 || fail "the last resume failed: $(tail -3 "$WORK/killed.log")"
 [[ $(state_hash "$WORK/killed") == "$want" ]] || fail "state hash $(state_hash "$WORK/killed") after $kills kills, uninterrupted $want"
