@@ -88,7 +88,7 @@ struct Reader {
   void operator()(T& x) {
     std::int64_t v;
     raw(&v, 8);
-    using U = std::conditional_t<std::is_enum_v<T>, std::underlying_type<T>, std::type_identity<T>>::type;
+    using U = typename std::conditional_t<std::is_enum_v<T>, std::underlying_type<T>, std::type_identity<T>>::type;
     if (v < std::int64_t(std::numeric_limits<U>::min()) ||
         (v > 0 && std::uint64_t(v) > std::uint64_t(std::numeric_limits<U>::max())))
       throw CheckpointError(source + ": malformed payload (an integer out of its range)");
@@ -190,6 +190,34 @@ template <class A, class S> void visit_prepared(A& a, S& p) {
   a(p.after_stage); a(p.keys); a(p.history); a(p.breaks); a(p.psd);
 }
 
+// The checksum only proves the bytes are those written: a file crafted (or written by a faulty
+// build) with a valid checksum could still index past an array. Every index is checked here, so
+// a checkpoint that parses can be stepped without reading outside the state it holds.
+void check_consistent(const Simulation& sim, const std::string& source) {
+  const Scene& s = sim.scene;
+  const std::size_t n = s.x.size();
+  auto bad = [&](const std::string& what) {
+    throw CheckpointError(source + ": malformed payload (" + what + "); not loaded");
+  };
+  for (const auto* a : {&s.v, &s.w, &s.f, &s.t, &s.f_applied, &s.m_applied, &s.f_book, &s.m_book})
+    if (a->size() != n) bad("a ball array of another length than the positions");
+  for (const auto* a : {&s.r, &s.mass, &s.inv_m, &s.inv_I, &s.kn, &s.ks, &s.mu})
+    if (a->size() != n) bad("a ball array of another length than the positions");
+  if (s.fixed.size() != n || s.agglomerate.size() != n) bad("a ball array of another length than the positions");
+  const auto ball = [n](Index i) { return i >= 0 && std::size_t(i) < n; };
+  for (const Pair& p : s.pairs)
+    if (!ball(p.i) || !ball(p.j) || p.i >= p.j) bad("a contact pair of balls " + std::to_string(p.i) + ", " + std::to_string(p.j));
+  for (const WallPair& p : s.wall_pairs)
+    if (!ball(p.ball) || p.wall < 0 || std::size_t(p.wall) >= s.walls.size()) bad("a ball-wall pair out of range");
+  for (const Bond& b : s.bonds)
+    if (!ball(b.i) || !ball(b.j) || b.i >= b.j || b.material < 0 || std::size_t(b.material) >= s.bond_params.size())
+      bad("a bond of balls " + std::to_string(b.i) + ", " + std::to_string(b.j) + " or material " + std::to_string(b.material));
+  for (const BreakRecord& b : sim.breaks)
+    if (b.bond < 0 || std::size_t(b.bond) >= s.bonds.size()) bad("a break of bond " + std::to_string(b.bond));
+  if (!sim.verlet.x_ref.empty() && sim.verlet.x_ref.size() != n) bad("Verlet references of another length");
+  if (!sim.verlet.wall_ref.empty() && sim.verlet.wall_ref.size() != s.walls.size()) bad("Verlet wall references of another length");
+}
+
 }  // namespace
 
 std::string checkpoint_path(const std::string& dir) { return dir + "/checkpoint.bin"; }
@@ -263,6 +291,7 @@ Checkpoint parse_checkpoint(const std::string& bytes, const std::string& source)
     }
   }
   if (r.pos != r.end) throw CheckpointError(source + ": malformed payload (bytes left over)");
+  check_consistent(c.sim, source);
   if (step != c.sim.scene.step) throw CheckpointError(source + ": malformed payload (step mismatch)");
   return c;
 }

@@ -3,6 +3,7 @@
 // corrupted, foreign or other-version checkpoint is refused with a message, never loaded.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -204,4 +205,39 @@ TEST(Checkpoint, ReadsVersionOneFiles) {
   EXPECT_FALSE(c.extras.prepared.has_value());
   // Written again, it is the version 2 file it came from.
   EXPECT_EQ(checkpoint_bytes("scene", "commit", c.sim, c.progress, c.cursor), v2);
+}
+
+TEST(Checkpoint, RefusesAValidChecksumOverIndicesOutOfRange) {
+  // A file whose checksum is right but whose indices point past its arrays (crafted, or written
+  // by a faulty build) is refused before anything steps it.
+  const SceneSpec spec = test::small_specimen_spec(4, 0.03 * std::cbrt(4.0 / 562.0), true);
+  const Simulation good = build_simulation(spec);
+  ASSERT_FALSE(good.scene.bonds.empty());
+  EXPECT_NO_THROW(parse_checkpoint(checkpoint_bytes("scene", "commit", good, {}, {}), "ok.bin"));
+  auto refused = [](const Simulation& sim, const char* expected) {
+    try {
+      parse_checkpoint(checkpoint_bytes("scene", "commit", sim, {}, {}), "crafted.bin");
+    } catch (const CheckpointError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("crafted.bin"), std::string::npos) << e.what();
+      return;
+    }
+    ADD_FAILURE() << "loaded a checkpoint with " << expected << " out of range";
+  };
+  Simulation s = good;
+  s.scene.bonds[0].j = 100000;
+  refused(s, "a bond of balls");
+  s = good;
+  s.scene.bonds[0].material = 3;
+  refused(s, "a bond of balls");
+  s = good;
+  ASSERT_FALSE(s.scene.pairs.empty());
+  s.scene.pairs[0].i = -1;
+  refused(s, "a contact pair");
+  s = good;
+  s.scene.r.pop_back();
+  refused(s, "ball array");
+  s = good;
+  s.breaks.push_back(BreakRecord{1, 0.0, Index(s.scene.bonds.size()), 0, 1, BreakMode{}, Vec3::Zero(), 0.0});
+  refused(s, "a break of bond");
 }
