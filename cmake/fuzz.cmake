@@ -14,16 +14,7 @@ if(CRUMBLE_FUZZ)
   add_executable(fuzz_scene tests/fuzz/fuzz_scene.cpp)
   target_link_libraries(fuzz_scene PRIVATE crumble_io)
   target_link_options(fuzz_scene PRIVATE -fsanitize=fuzzer)
-  # src/io/checkpoint.cpp leaves out a `typename` that C++20 makes optional (P0634) and clang 14
-  # still requires, so the fuzz build compiles a copy with the keyword written in; the reader is
-  # otherwise the same code. When the source has the keyword, the copy is the file unchanged.
-  file(READ ${PROJECT_SOURCE_DIR}/src/io/checkpoint.cpp checkpoint_source)
-  string(REPLACE "using U = std::conditional_t" "using U = typename std::conditional_t"
-         checkpoint_source "${checkpoint_source}")
-  file(WRITE ${CMAKE_BINARY_DIR}/fuzz/checkpoint.cpp.in "${checkpoint_source}")
-  configure_file(${CMAKE_BINARY_DIR}/fuzz/checkpoint.cpp.in ${CMAKE_BINARY_DIR}/fuzz/checkpoint.cpp COPYONLY)
-  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/io/checkpoint.cpp)
-  add_executable(fuzz_checkpoint tests/fuzz/fuzz_checkpoint.cpp ${CMAKE_BINARY_DIR}/fuzz/checkpoint.cpp)
+  add_executable(fuzz_checkpoint tests/fuzz/fuzz_checkpoint.cpp src/io/checkpoint.cpp)
   target_include_directories(fuzz_checkpoint PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(fuzz_checkpoint PRIVATE crumble_core crumble_bond crumble_breakage crumble_specimen)
   target_link_options(fuzz_checkpoint PRIVATE -fsanitize=fuzzer)
