@@ -224,7 +224,7 @@ std::string file_text(const std::string& path) {
 }
 
 int cmd_run(const std::string& path, std::string out_dir, const std::vector<std::string>& sets,
-            const std::string& resume_dir, std::string prepare_after, const std::string& from) {
+            const std::string& resume_dir, const std::string& prepare_after, const std::string& from) {
   const auto t0 = std::chrono::steady_clock::now();
   const SceneSpec spec = read_scene(path, sets);
   const std::string hash = scene_hash(path, sets);
@@ -246,6 +246,7 @@ int cmd_run(const std::string& path, std::string out_dir, const std::vector<std:
   std::vector<std::pair<double, std::string>> frames0, walls0;
   Origin origin;
   CheckpointExtras extras;  // carried through this run's checkpoints
+  extras.prepare_after = prepare_after;
   if (!resume_dir.empty()) {
     Checkpoint c = read_checkpoint_file(resume_dir, hash);
     if (c.commit != CRUMBLE_COMMIT)
@@ -255,7 +256,7 @@ int cmd_run(const std::string& path, std::string out_dir, const std::vector<std:
       throw std::runtime_error("--prepare " + prepare_after + ": the run in " + resume_dir + " was started with --prepare " +
                                c.extras.prepare_after + "; resume it without --prepare or with the same stage");
     extras.started_from = origin.from = c.extras.started_from;
-    extras.prepare_after = prepare_after.empty() ? c.extras.prepare_after : prepare_after;
+    if (prepare_after.empty()) extras.prepare_after = c.extras.prepare_after;
     sim = std::move(c.sim);
     progress = std::move(c.progress);
     out.emplace(out_dir, c.cursor);
@@ -271,7 +272,6 @@ int cmd_run(const std::string& path, std::string out_dir, const std::vector<std:
       std::fprintf(stderr, "warning: %s was written by crumble %s, this is %s: the continuation may round differently\n",
                    from.c_str(), c.commit.c_str(), CRUMBLE_COMMIT);
     const PreparedSection& pre = *c.extras.prepared;
-    extras.prepare_after = prepare_after;
     extras.started_from = origin.from = PreparedOrigin{from, hex(c.checksum), pre.after_stage, c.sim.scene.step};
     sim = std::move(c.sim);
     sim.ledger.on = spec.output.energy;  // [output] is this run's own
@@ -339,9 +339,8 @@ int cmd_run(const std::string& path, std::string out_dir, const std::vector<std:
   // --prepare STAGE: at the end of that stage the state and the files so far become
   // DIR/prepared.bin, and the run stops there.
   hooks.stage_end = [&](const Simulation& s, const RunProgress& next) {
-    if (prepare_after.empty() && extras.prepare_after.empty()) return false;
-    const std::string& stage = extras.prepare_after.empty() ? prepare_after : extras.prepare_after;
-    if (next.stage == 0 || spec.stages[next.stage - 1].name != stage) return false;
+    const std::string& stage = extras.prepare_after;
+    if (stage.empty() || next.stage == 0 || spec.stages[next.stage - 1].name != stage) return false;
     out->new_breaks(s);
     const OutputCursor cursor = out->cursor();
     CheckpointExtras saved;
@@ -356,13 +355,12 @@ int cmd_run(const std::string& path, std::string out_dir, const std::vector<std:
     const std::string bytes = checkpoint_bytes(hash, CRUMBLE_COMMIT, s, next, cursor, saved);
     write_file_atomically(prepared_path(out_dir), bytes);
     origin.prepared_file = prepared_path(out_dir);
-    origin.prepared_hash = hex(parse_checkpoint(bytes, origin.prepared_file).checksum);
+    origin.prepared_hash = hex(checkpoint_checksum(bytes));
     return true;
   };
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 
-  if (extras.prepare_after.empty()) extras.prepare_after = prepare_after;
   std::vector<StageResult> stages;
   std::string status = "completed";
   int code = 0;

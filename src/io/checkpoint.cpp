@@ -250,6 +250,12 @@ std::string checkpoint_bytes(const std::string& scene_hash, const std::string& c
   return out;
 }
 
+std::uint64_t checkpoint_checksum(const std::string& bytes) {
+  std::uint64_t sum = 0;
+  if (bytes.size() >= 8) std::memcpy(&sum, bytes.data() + bytes.size() - 8, 8);
+  return sum;
+}
+
 Checkpoint parse_checkpoint(const std::string& bytes, const std::string& source) {
   if (bytes.size() < kHeader || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
     throw CheckpointError(source + ": not a crumble checkpoint (no CRUMBLE header)");

@@ -88,6 +88,8 @@ struct Checkpoint {
 std::string checkpoint_bytes(const std::string& scene_hash, const std::string& commit,
                              const Simulation& sim, const RunProgress& progress,
                              const OutputCursor& cursor, const CheckpointExtras& extras = {});
+// The checksum checkpoint_bytes wrote at the end of `bytes` (Checkpoint::checksum once parsed).
+std::uint64_t checkpoint_checksum(const std::string& bytes);
 // Parses what checkpoint_bytes wrote. Throws CheckpointError naming `source` and what is wrong
 // (bad magic, other version, truncated, checksum mismatch, trailing bytes).
 Checkpoint parse_checkpoint(const std::string& bytes, const std::string& source);
