@@ -26,6 +26,7 @@ endif()
 
 if(CRUMBLE_VTK AND CRUMBLE_TESTS)
   crumble_test(test_analyze SOURCES tests/io/test_analyze.cpp LIBS crumble_frames)
+  crumble_test(test_frame_contacts SOURCES tests/io/test_frame_contacts.cpp LIBS crumble_frames)
 endif()
 
 if(CRUMBLE_TESTS)

@@ -4,3 +4,10 @@
 add_test(NAME figures
          COMMAND ${PROJECT_SOURCE_DIR}/tests/viz/test_figures.sh ${PROJECT_SOURCE_DIR}
                  ${CMAKE_BINARY_DIR}/viz-test)
+
+if(CRUMBLE_VTK)
+  # crumble-render --movie on a short crushing run; needs an X display (the test command runs
+  # ctest under xvfb-run) and Pillow (python3-pil, which python3-matplotlib brings).
+  add_test(NAME movie COMMAND ${PROJECT_SOURCE_DIR}/tests/viz/test_movie.sh ${PROJECT_SOURCE_DIR}
+           $<TARGET_FILE:crumble> $<TARGET_FILE:crumble-render> ${CMAKE_BINARY_DIR}/movie-test)
+endif()

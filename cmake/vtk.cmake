@@ -3,11 +3,12 @@ add_library(crumble_vtk STATIC
   src/io/vtk_frames.cpp
   src/io/vtk_read.cpp)
 target_link_libraries(crumble_vtk PUBLIC crumble_core VTK::CommonCore VTK::CommonDataModel VTK::IOXML
-                      PRIVATE VTK::CommonMisc)  # CommonMisc: vtkErrorCode
+                      PRIVATE VTK::CommonMisc VTK::IOXMLParser)  # vtkErrorCode; .pvd reading
 
-add_executable(crumble-render viz/render_frame.cpp)
+find_package(ZLIB REQUIRED)  # the CRC of the animated PNG's chunks
+add_executable(crumble-render viz/render_frame.cpp viz/apng.cpp)
 target_link_libraries(crumble-render PRIVATE crumble_vtk CLI11::CLI11 VTK::RenderingCore
-                      VTK::RenderingOpenGL2 VTK::IOImage)
+                      VTK::RenderingOpenGL2 VTK::IOImage ZLIB::ZLIB)
 # Registers the OpenGL2 backend; without it vtkRenderWindow::New() returns null. Not
 # VTK::InteractionStyle: an off-screen render has no interactor, and linking it makes the
 # configure step fail (its private FiltersExtraction -> ParallelDIY -> VTK::mpi chain needs an

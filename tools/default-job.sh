@@ -1,5 +1,5 @@
 #!/bin/sh
-# The default job: the small triaxial scene, then its figures and before/after pictures.
+# The default job: the small triaxial scene, then its figures, before/after pictures and a movie.
 #   tools/default-job.sh [BUILD_DIR=build] [OUT=out/small_triaxial]
 set -e
 build=${1:-build}
@@ -11,4 +11,5 @@ last=$(ls "$out"/frames/frame_*.vtp | tail -n 1)
 xvfb-run -a "$build/bin/crumble-render" "$first" "$out/figures/before.png" --cut y
 xvfb-run -a "$build/bin/crumble-render" "$last" "$out/figures/after.png" --cut y
 xvfb-run -a "$build/bin/crumble-render" "$last" "$out/figures/after_broken_only.png" --only-broken
+xvfb-run -a "$build/bin/crumble-render" --movie "$out" "$out/figures/movie.png" --cut y --fps 2 > "$out/movie.log"
 echo "figures and pictures in $out/figures/"

@@ -1,7 +1,8 @@
-// crumble-render: one frame (.vtp) to a PNG, off-screen.
+// crumble-render: one frame (.vtp) to a PNG, or a run's frames to a movie, off-screen.
 //
 //   crumble-render FRAME.vtp OUT.png [--color fragment|agglomerate|intact] [--only-broken]
 //                  [--cut x|y|z] [--size WxH]
+//   crumble-render --movie RUN OUT.png [--fps N] [--pictures DIR] [the options above]
 //   crumble-render --version
 //
 // Balls are shaded spheres (impostors of their "radius"). Colours:
@@ -12,9 +13,15 @@
 //                balls without bonds are dark grey.
 // --only-broken keeps balls whose fragment has fewer balls than their agglomerate (broken-off
 // pieces); --cut A removes the balls whose centre lies above the mid plane of the specimen
-// along A (A = x, y or z), to look inside. The camera always frames the whole specimen (before
-// any cut or selection), from the -y side turned 30 deg about z towards +x and 20 deg above the
-// x-y plane, z up. The camera is printed on stdout so the view can be reproduced (and checked).
+// along A (A = x, y or z), to look inside. The camera frames the whole specimen (before any cut
+// or selection), from the -y side turned 30 deg about z towards +x and 20 deg above the x-y
+// plane, z up. The camera is printed on stdout so the view can be reproduced (and checked).
+//
+// --movie: RUN is a run folder (or its frames.pvd); every frame it lists becomes a picture,
+// DIR/frame_NNNNNN.png (default DIR: OUT without ".png" plus "_frames"), and OUT an animated
+// PNG of them, N pictures per second (default 10), looping. The camera stays fixed, framing the
+// union of the first and last frames' specimen, so the motion shows. ffmpeg turns it into an
+// MP4: `ffmpeg -i OUT.png -pix_fmt yuv420p OUT.mp4`.
 //
 // Debian's VTK 9.1 renders only through GLX: without DISPLAY it exits 77 (run it under
 // `xvfb-run -a`). Exit codes: 0 written, 1 bad frame or write error, 2 bad arguments, 77 no
@@ -41,11 +48,15 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <fstream>
 #include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include <filesystem>
+
+#include "apng.hpp"
 #include "io/vtk_read.hpp"
 
 namespace {
@@ -103,10 +114,24 @@ std::map<Index, int> count_balls(const std::vector<Index>& labels) {
 }
 
 struct Options {
-  std::string frame, png, colour = "fragment", cut, size = "800x600";
-  bool only_broken = false;
-  int width = 0, height = 0;
+  std::string frame, png, colour = "fragment", cut, size = "800x600", pictures;
+  bool only_broken = false, movie = false;
+  int width = 0, height = 0, fps = 10;
 };
+
+using Bounds = std::array<double, 6>;  // m: x min, x max, y min, y max, z min, z max
+
+// The box holding every ball's sphere.
+Bounds sphere_bounds(const FrameRead& f) {
+  Bounds b{1e300, -1e300, 1e300, -1e300, 1e300, -1e300};
+  for (std::size_t i = 0; i < f.x.size(); ++i) {
+    for (int a = 0; a < 3; ++a) {
+      b[2 * a] = std::min(b[2 * a], f.x[i][a] - f.r[i]);
+      b[2 * a + 1] = std::max(b[2 * a + 1], f.x[i][a] + f.r[i]);
+    }
+  }
+  return b;
+}
 
 std::vector<RGB> ball_colours(const FrameRead& f, const std::string& mode) {
   std::vector<RGB> c(f.x.size());
@@ -153,18 +178,16 @@ std::vector<bool> selection(const FrameRead& f, const Options& o,
   return keep;
 }
 
-int render(const Options& o) {
-  const FrameRead f = crumble::read_frame_vtp(o.frame);
-  std::array<double, 6> bounds{1e300, -1e300, 1e300, -1e300, 1e300, -1e300};  // m, of the spheres
-  for (std::size_t i = 0; i < f.x.size(); ++i) {
-    for (int a = 0; a < 3; ++a) {
-      bounds[2 * a] = std::min(bounds[2 * a], f.x[i][a] - f.r[i]);
-      bounds[2 * a + 1] = std::max(bounds[2 * a + 1], f.x[i][a] + f.r[i]);
-    }
-  }
-  const std::vector<RGB> colour = ball_colours(f, o.colour);
-  const std::vector<bool> keep = selection(f, o, bounds);
+struct Picture {
+  std::string png;     // the PNG file's bytes
+  int drawn = 0;       // balls drawn
+  std::string camera;  // "camera position ... view_angle ..."
+};
 
+// Draws the balls of `f` that the options select, with the camera framing `view`.
+Picture draw(const FrameRead& f, const Options& o, const Bounds& view) {
+  const std::vector<RGB> colour = ball_colours(f, o.colour);
+  const std::vector<bool> keep = selection(f, o, sphere_bounds(f));
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
   vtkNew<vtkDoubleArray> radius;
@@ -212,7 +235,7 @@ int render(const Options& o) {
   camera->Azimuth(30.0);
   camera->Elevation(20.0);
   camera->OrthogonalizeViewUp();
-  renderer->ResetCamera(bounds.data());
+  renderer->ResetCamera(const_cast<double*>(view.data()));
 
   vtkNew<vtkRenderWindow> window;
   window->SetOffScreenRendering(1);
@@ -225,21 +248,77 @@ int render(const Options& o) {
   grab->ReadFrontBufferOff();
   grab->Update();
   vtkNew<vtkPNGWriter> png;
-  png->SetFileName(o.png.c_str());
+  png->WriteToMemoryOn();
   png->SetInputConnection(grab->GetOutputPort());
   png->Write();
-  if (png->GetErrorCode() != 0) throw std::runtime_error(o.png + ": cannot write the PNG");
+  vtkUnsignedCharArray* bytes = png->GetResult();
+  if (png->GetErrorCode() != 0 || bytes == nullptr) throw std::runtime_error("cannot encode the PNG");
 
+  Picture out;
+  out.png.assign(reinterpret_cast<const char*>(bytes->GetPointer(0)),
+                 std::size_t(bytes->GetNumberOfValues()));
+  out.drawn = static_cast<int>(points->GetNumberOfPoints());
   double p[3], fp[3], up[3];
   camera->GetPosition(p);
   camera->GetFocalPoint(fp);
   camera->GetViewUp(up);
-  std::printf("crumble-render: wrote %s (%dx%d, %d of %zu balls)\n", o.png.c_str(), o.width,
-              o.height, static_cast<int>(points->GetNumberOfPoints()), f.x.size());
-  std::printf(
-      "camera position %.17g %.17g %.17g focal %.17g %.17g %.17g view_up %.17g %.17g %.17g "
-      "view_angle %.17g\n",
-      p[0], p[1], p[2], fp[0], fp[1], fp[2], up[0], up[1], up[2], camera->GetViewAngle());
+  char text[512];
+  std::snprintf(text, sizeof text,
+                "camera position %.17g %.17g %.17g focal %.17g %.17g %.17g view_up %.17g %.17g "
+                "%.17g view_angle %.17g",
+                p[0], p[1], p[2], fp[0], fp[1], fp[2], up[0], up[1], up[2], camera->GetViewAngle());
+  out.camera = text;
+  return out;
+}
+
+void write_file(const std::string& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), std::streamsize(bytes.size()));
+  out.close();
+  if (out.fail()) throw std::runtime_error(path + ": cannot write the PNG");
+}
+
+int render_one(const Options& o) {
+  const FrameRead f = crumble::read_frame_vtp(o.frame);
+  const Picture pic = draw(f, o, sphere_bounds(f));
+  write_file(o.png, pic.png);
+  std::printf("crumble-render: wrote %s (%dx%d, %d of %zu balls)\n%s\n", o.png.c_str(), o.width,
+              o.height, pic.drawn, f.x.size(), pic.camera.c_str());
+  return 0;
+}
+
+int render_movie(const Options& o) {
+  namespace fs = std::filesystem;
+  const fs::path run(o.frame);
+  const std::string pvd = fs::is_directory(run) ? (run / "frames.pvd").string() : o.frame;
+  const auto frames = crumble::read_pvd(pvd);
+  if (frames.empty()) throw std::runtime_error(pvd + ": lists no frames");
+  fs::path out(o.png);
+  const fs::path dir = o.pictures.empty()
+                           ? out.parent_path() / (out.stem().string() + "_frames")
+                           : fs::path(o.pictures);
+  fs::create_directories(dir);
+  Bounds view = sphere_bounds(crumble::read_frame_vtp(frames.front().second));
+  const Bounds last = sphere_bounds(crumble::read_frame_vtp(frames.back().second));
+  for (int a = 0; a < 3; ++a) {
+    view[2 * a] = std::min(view[2 * a], last[2 * a]);
+    view[2 * a + 1] = std::max(view[2 * a + 1], last[2 * a + 1]);
+  }
+  crumble::ApngWriter movie(o.png, int(frames.size()), o.fps);
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const FrameRead f = crumble::read_frame_vtp(frames[k].second);
+    const Picture pic = draw(f, o, view);
+    const fs::path picture = dir / fs::path(frames[k].second).filename().replace_extension(".png");
+    write_file(picture.string(), pic.png);
+    movie.add(pic.png);
+    if (k == 0) std::printf("%s\n", pic.camera.c_str());
+    std::printf("crumble-render: picture %zu of %zu, %s (%d of %zu balls)\n", k + 1, frames.size(),
+                picture.c_str(), pic.drawn, f.x.size());
+    std::fflush(stdout);
+  }
+  movie.finish();
+  std::printf("crumble-render: wrote %s (%zu pictures, %d per second, %dx%d)\n", o.png.c_str(),
+              frames.size(), o.fps, o.width, o.height);
   return 0;
 }
 
@@ -250,8 +329,17 @@ int main(int argc, char** argv) {
   CLI::App app{"crumble-render: render a crumble frame (.vtp) to a PNG, off-screen"};
   app.set_version_flag("--version", std::string("crumble-render ") + CRUMBLE_VERSION + " (commit " +
                                         CRUMBLE_COMMIT + ")");
-  app.add_option("frame", o.frame, "frame file (.vtp)")->required()->type_name("FRAME");
-  app.add_option("png", o.png, "output image (.png)")->required()->type_name("PNG");
+  app.add_option("frame", o.frame, "frame file (.vtp); with --movie a run folder or its frames.pvd")
+      ->required()
+      ->type_name("FRAME|RUN");
+  app.add_option("png", o.png, "output image (.png); with --movie the animated PNG")
+      ->required()
+      ->type_name("PNG");
+  app.add_flag("--movie", o.movie, "every frame of a run: one picture each and an animated PNG");
+  app.add_option("--fps", o.fps, "with --movie: pictures per second")->check(CLI::Range(1, 100));
+  app.add_option("--pictures", o.pictures,
+                 "with --movie: folder for the pictures (default: OUT without .png + _frames)")
+      ->type_name("DIR");
   app.add_option("--color", o.colour, "ball colours")
       ->check(CLI::IsMember({"fragment", "agglomerate", "intact"}));
   app.add_flag("--only-broken", o.only_broken,
@@ -279,7 +367,7 @@ int main(int argc, char** argv) {
     return 77;
   }
   try {
-    return render(o);
+    return o.movie ? render_movie(o) : render_one(o);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "crumble-render: %s\n", e.what());
     return 1;

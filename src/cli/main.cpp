@@ -129,8 +129,9 @@ void print_plan(const SceneSpec& spec, const Simulation& sim, const BuildReport&
     if (st.unbreakable_bonds) held += (held.empty() ? "; held in " : ", ") + st.name;
   std::printf("             breakage       %s\n", breakable ? (std::to_string(breakable) + " breakable bonds" + held).c_str() : "off (no breakable bond)");
   std::printf("             walls          %zu, each tested only against the balls within the skin (%zu pairs now)\n", s.walls.size(), s.wall_pairs.size());
-  if (spec.output.frames_every > 0) std::printf("             frames         every %lld steps\n", (long long)spec.output.frames_every);
-  else if (spec.output.frames_every_strain > 0.0) std::printf("             frames         every %.3g axial strain (triaxial)\n", spec.output.frames_every_strain);
+  const char* with_contacts = spec.output.frame_contacts ? ", with the contact network" : "";
+  if (spec.output.frames_every > 0) std::printf("             frames         every %lld steps%s\n", (long long)spec.output.frames_every, with_contacts);
+  else if (spec.output.frames_every_strain > 0.0) std::printf("             frames         every %.3g axial strain (triaxial)%s\n", spec.output.frames_every_strain, with_contacts);
   else std::printf("             frames         off\n");
   if (s.density_scaling > 1.0) std::printf("             density scaling x%.3g\n", s.density_scaling);
   else std::printf("             density scaling off\n");
@@ -311,7 +312,7 @@ int cmd_run(const std::string& path, std::string out_dir, const std::vector<std:
 #ifdef CRUMBLE_HAVE_VTK
   std::optional<FrameSeries> frames;
   if (spec.output.frames_every > 0 || spec.output.frames_every_strain > 0.0)
-    frames.emplace(out_dir, std::move(frames0), std::move(walls0));
+    frames.emplace(out_dir, spec.output.frame_contacts, std::move(frames0), std::move(walls0));
   hooks.frame = [&](const Simulation& sm, const Fragments& f) { frames->write(sm.scene, f); };
 #endif
   hooks.progress = print_progress;

@@ -16,11 +16,44 @@ const std::string& with_frames_folder(const std::string& dir) {
 
 }  // namespace
 
-FrameSeries::FrameSeries(const std::string& dir, std::vector<std::pair<double, std::string>> frames,
+FrameSeries::FrameSeries(const std::string& dir, bool contacts,
+                         std::vector<std::pair<double, std::string>> frames,
                          std::vector<std::pair<double, std::string>> walls)
     : dir_(with_frames_folder(dir)),
       balls_pvd_(dir + "/frames.pvd", std::move(frames)),
-      walls_pvd_(dir + "/walls.pvd", std::move(walls)) {}
+      walls_pvd_(dir + "/walls.pvd", std::move(walls)) {
+  if (!contacts) return;
+  std::vector<std::pair<double, std::string>> listed;
+  for (const auto& [t, name] : balls_pvd_.entries()) {
+    const std::string c = contacts_path_for(name);
+    if (std::filesystem::exists(dir_ + "/" + c)) listed.emplace_back(t, c);
+  }
+  contacts_pvd_.emplace(dir_ + "/contacts.pvd", std::move(listed));
+}
+
+namespace {
+
+// The ball-ball contacts touching at this step (MODEL section 2): sliding where |Fs| has reached
+// mu Fn; the slip rescaling leaves |Fs| within a few ulp of the limit, hence the 1e-9 margin.
+ContactFrameData contact_network(const Scene& s) {
+  ContactFrameData c;
+  c.step = s.step;
+  c.time = s.time;
+  c.x = &s.x;
+  for (const Pair& p : s.pairs) {
+    if (!p.state.active) continue;
+    const double Fs = p.state.Fs.norm();
+    c.i.push_back(p.i);
+    c.j.push_back(p.j);
+    c.normal_force.push_back(p.state.Fn);
+    c.shear_force.push_back(Fs);
+    c.sliding.push_back(Fs >= p.law.mu * p.state.Fn * (1.0 - 1e-9) && p.state.Fn > 0.0 ? 1 : 0);
+    c.same_agglomerate.push_back(p.same_agglomerate ? 1 : 0);
+  }
+  return c;
+}
+
+}  // namespace
 
 void FrameSeries::write(const Scene& s, const Fragments& f) {
   // Per ball: the D of its fragment (fragments are labelled by their smallest ball index).
@@ -65,6 +98,11 @@ void FrameSeries::write(const Scene& s, const Fragments& f) {
   if (!fd.walls.empty()) {
     const std::string walls = walls_path_for(name);
     walls_pvd_.add(s.time, walls);
+  }
+  if (contacts_pvd_) {
+    const std::string contacts = contacts_path_for(name);
+    write_contacts_vtp(dir_ + "/" + contacts, contact_network(s));
+    contacts_pvd_->add(s.time, contacts);
   }
 }
 

@@ -134,6 +134,8 @@ struct OutputSpec {
   std::int64_t history_every = 1000;     // steps between history rows (>= 1)
   std::int64_t frames_every = 0;         // steps between VTK frames, 0: none
   double frames_every_strain = 0.0;      // axial strain between frames (triaxial), 0: none
+  // Each frame also writes the ball-ball contact network (frames/contacts_*.vtp, contacts.pvd).
+  bool frame_contacts = false;
   std::vector<double> psd_at_strain;     // axial strains of psd.csv snapshots
   // Checkpoints (DIR/checkpoint.bin, src/io/checkpoint.hpp): every so many steps and/or every so
   // many minutes of wall time, whichever comes first; 0: never (a stop signal still writes one).

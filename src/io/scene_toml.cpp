@@ -435,12 +435,14 @@ class SceneReader {
 
   void read_output(const toml::table* t) {
     if (!t) return;
-    const Section s(*t, file_, {"history_every", "frames_every", "frames_every_strain", "psd_at_strain",
-                                "checkpoint_every", "checkpoint_minutes", "energy", "hardin_lower_size"}, "output");
+    const Section s(*t, file_, {"history_every", "frames_every", "frames_every_strain", "frame_contacts",
+                                "psd_at_strain", "checkpoint_every", "checkpoint_minutes", "energy",
+                                "hardin_lower_size"}, "output");
     OutputSpec& o = spec_.output;
     o.history_every = s.integer("history_every", 1, INT64_MAX, o.history_every);
     o.frames_every = s.integer("frames_every", 0, INT64_MAX, o.frames_every);
     o.frames_every_strain = s.number("frames_every_strain", kNonNegative, o.frames_every_strain);
+    o.frame_contacts = s.boolean("frame_contacts", o.frame_contacts);
     if (s.find("psd_at_strain")) o.psd_at_strain = s.numbers("psd_at_strain", kClosedUnit);
     for (std::size_t e = 1; e < o.psd_at_strain.size(); ++e)
       if (!(o.psd_at_strain[e] > o.psd_at_strain[e - 1]))

@@ -19,13 +19,19 @@
 #include <vtkXMLPolyDataWriter.h>
 
 #include <cctype>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <stdexcept>
+#include <string_view>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 namespace crumble {
 namespace {
@@ -165,6 +171,37 @@ std::string exact_decimal(double value) {
   return std::string(buf, res.ptr);
 }
 
+// The .pvd layout (see PvdWriter in the header).
+constexpr std::int64_t kPvdPage = 4096;  // bytes; Linux copies writes to the page cache per page
+constexpr std::string_view kPvdHeader =
+    "<?xml version=\"1.0\"?>\n"
+    "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+    "  <Collection>\n";
+constexpr std::string_view kPvdTail = "  </Collection>\n</VTKFile>\n";
+
+std::string dataset_line(double time, const std::string& file) {
+  return "    <DataSet timestep=\"" + exact_decimal(time) + "\" group=\"\" part=\"0\" file=\"" +
+         xml_escape(file) + "\"/>\n";
+}
+
+// Whether a line of n bytes at byte `at`, and the tail after it, end in the page of `at`.
+bool fits_in_page(std::int64_t at, std::size_t n) {
+  return at % kPvdPage + std::int64_t(n + kPvdTail.size()) <= kPvdPage;
+}
+
+// Bytes of padding before a line of n bytes at `at`: to the next page start when the line and
+// the tail would cross into it (0 when they fit, or when they could not fit in any page).
+std::int64_t padding_before(std::int64_t at, std::size_t n) {
+  if (fits_in_page(at, n) || std::int64_t(n + kPvdTail.size()) > kPvdPage) return 0;
+  return kPvdPage - at % kPvdPage;
+}
+
+// n >= 0 bytes of whitespace: spaces ending in a newline.
+std::string padding(std::int64_t n) {
+  if (n == 0) return {};
+  return std::string(std::size_t(n - 1), ' ') + "\n";
+}
+
 }  // namespace
 
 void write_frame_vtp(const std::string& path, const FrameData& f) {
@@ -249,12 +286,71 @@ void write_frame_vtp(const std::string& path, const FrameData& f) {
   if (!f.walls.empty()) write_walls_vtp(walls_path_for(path), f.walls, f.step, f.time);
 }
 
-std::string walls_path_for(const std::string& frame_path) {
+namespace {
+
+// A sibling file of a frame: `prefix` + the frame's file name without a leading "frame_".
+std::string sibling_path(const std::string& frame_path, const std::string& prefix) {
   const std::filesystem::path p(frame_path);
   std::string name = p.filename().string();
-  const std::string prefix = "frame_";
-  if (name.starts_with(prefix)) name.erase(0, prefix.size());
-  return (p.parent_path() / ("walls_" + name)).string();
+  if (name.starts_with("frame_")) name.erase(0, 6);
+  return (p.parent_path() / (prefix + name)).string();
+}
+
+}  // namespace
+
+std::string walls_path_for(const std::string& frame_path) {
+  return sibling_path(frame_path, "walls_");
+}
+
+std::string contacts_path_for(const std::string& frame_path) {
+  return sibling_path(frame_path, "contacts_");
+}
+
+void write_contacts_vtp(const std::string& path, const ContactFrameData& c) {
+  if (c.x == nullptr) throw std::invalid_argument("write_contacts_vtp: " + path + ": x is required");
+  const std::size_t n = c.i.size(), balls = c.x->size();
+  for (const auto& [size, name] : {std::pair{c.j.size(), "j"}, {c.normal_force.size(), "normal_force"},
+                                   {c.shear_force.size(), "shear_force"}, {c.sliding.size(), "sliding"},
+                                   {c.same_agglomerate.size(), "same_agglomerate"}}) {
+    if (size != n) {
+      throw std::invalid_argument("write_contacts_vtp: " + std::string(name) + " has " +
+                                  std::to_string(size) + " entries, expected one per contact (" +
+                                  std::to_string(n) + ")");
+    }
+  }
+  vtkNew<vtkPolyData> pd;
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(static_cast<vtkIdType>(2 * n));
+  vtkNew<vtkCellArray> lines;
+  lines->AllocateExact(static_cast<vtkIdType>(n), static_cast<vtkIdType>(2 * n));
+  std::vector<double> point_force(2 * n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Index i = c.i[k], j = c.j[k];
+    if (i < 0 || j < 0 || std::size_t(i) >= balls || std::size_t(j) >= balls || i == j) {
+      throw std::invalid_argument("write_contacts_vtp: contact " + std::to_string(k) +
+                                  " joins balls " + std::to_string(i) + " and " +
+                                  std::to_string(j) + " of " + std::to_string(balls));
+    }
+    points->SetPoint(static_cast<vtkIdType>(2 * k), (*c.x)[std::size_t(i)].data());
+    points->SetPoint(static_cast<vtkIdType>(2 * k + 1), (*c.x)[std::size_t(j)].data());
+    const vtkIdType ids[2] = {vtkIdType(2 * k), vtkIdType(2 * k + 1)};
+    lines->InsertNextCell(2, ids);
+    point_force[2 * k] = point_force[2 * k + 1] = c.normal_force[k];
+  }
+  pd->SetPoints(points);
+  pd->SetLines(lines);
+  vtkCellData* cdata = pd->GetCellData();
+  cdata->AddArray(index_array("ball_i", c.i));
+  cdata->AddArray(index_array("ball_j", c.j));
+  cdata->AddArray(scalar_array("normal_force", c.normal_force));
+  cdata->AddArray(scalar_array("shear_force", c.shear_force));
+  cdata->AddArray(line_array<vtkTypeUInt8Array>("sliding", 0, std::uint8_t(0), c.sliding));
+  cdata->AddArray(
+      line_array<vtkTypeUInt8Array>("same_agglomerate", 0, std::uint8_t(0), c.same_agglomerate));
+  pd->GetPointData()->AddArray(scalar_array("normal_force", point_force));
+  add_step_and_time(pd, c.step, c.time);
+  write_polydata(pd, path);
 }
 
 void write_walls_vtp(const std::string& path, const std::vector<std::array<Vec3, 4>>& walls,
@@ -289,32 +385,51 @@ PvdWriter::PvdWriter(std::string pvd_path, std::vector<std::pair<double, std::st
   rewrite();
 }
 
+PvdWriter::~PvdWriter() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
 void PvdWriter::add(double time, const std::string& relative_file) {
   if (!std::isfinite(time) || (!entries_.empty() && !(time > entries_.back().first))) {
     throw std::invalid_argument(path_ + ": frame time " + exact_decimal(time) +
                                 " s must be finite and greater than the previous one");
   }
+  const std::string line = dataset_line(time, relative_file);
   entries_.emplace_back(time, relative_file);
   try {
-    rewrite();
+    if (fits_in_page(tail_at_, line.size())) {
+      const std::string bytes = line + std::string(kPvdTail);
+      if (::pwrite(fd_, bytes.data(), bytes.size(), tail_at_) != ::ssize_t(bytes.size())) {
+        throw std::runtime_error(path_ + ": cannot append to the .pvd collection: " +
+                                 std::strerror(errno));
+      }
+      tail_at_ += std::int64_t(line.size());
+    } else {
+      rewrite();
+    }
   } catch (...) {
     entries_.pop_back();  // keep the list equal to what the file on disk says
+    try {
+      rewrite();  // a short in-page write (disk full) may have spoilt the file
+    } catch (...) {
+    }
     throw;
   }
 }
 
-void PvdWriter::rewrite() const {
+void PvdWriter::rewrite() {
+  std::string bytes(kPvdHeader);
+  for (const auto& [t, file] : entries_) {
+    const std::string line = dataset_line(t, file);
+    bytes += padding(padding_before(std::int64_t(bytes.size()), line.size()));
+    bytes += line;
+  }
+  const std::int64_t tail_at = std::int64_t(bytes.size());
+  bytes += kPvdTail;
   const std::string tmp = path_ + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << "<?xml version=\"1.0\"?>\n"
-        << "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
-        << "  <Collection>\n";
-    for (const auto& [t, file] : entries_) {
-      out << "    <DataSet timestep=\"" << exact_decimal(t) << "\" group=\"\" part=\"0\" file=\""
-          << xml_escape(file) << "\"/>\n";
-    }
-    out << "  </Collection>\n</VTKFile>\n";
+    out.write(bytes.data(), std::streamsize(bytes.size()));
     out.close();
     if (out.fail()) throw std::runtime_error(tmp + ": cannot write the .pvd collection");
   }
@@ -322,6 +437,13 @@ void PvdWriter::rewrite() const {
   std::error_code ec;
   std::filesystem::rename(tmp, path_, ec);
   if (ec) throw std::runtime_error(path_ + ": cannot replace the .pvd collection: " + ec.message());
+  // The old descriptor still points at the replaced file: open the new one.
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = ::open(path_.c_str(), O_WRONLY | O_CLOEXEC);
+  if (fd_ < 0) {
+    throw std::runtime_error(path_ + ": cannot open the .pvd collection: " + std::strerror(errno));
+  }
+  tail_at_ = tail_at;
 }
 
 }  // namespace crumble

@@ -72,28 +72,66 @@ std::string walls_path_for(const std::string& frame_path);
 void write_walls_vtp(const std::string& path, const std::vector<std::array<Vec3, 4>>& walls,
                      std::int64_t step, double time);
 
+// The contact network of a frame (`[output] frame_contacts`), in its own file so that ParaView
+// shows it as an object of its own: two points per ball-ball contact (the centres of i and j,
+// points 2k and 2k+1) and one line per contact (cell k); cell data "ball_i", "ball_j" (Int32),
+// "normal_force" (N), "shear_force" (N, magnitude), "sliding" (UInt8, 1 where the shear force
+// has reached the Coulomb limit mu Fn), "same_agglomerate" (UInt8); point data "normal_force"
+// (the contact's value on both of its points, so a Tube filter can follow it); field data step
+// and TimeValue. The forces are those of the step's force evaluation, made before its leapfrog
+// moved the centres on by v dt (MODEL section 1): the points are the frame's centres. All arrays
+// have one entry per contact; x has one entry per ball.
+struct ContactFrameData {
+  std::int64_t step = 0;
+  double time = 0.0;                  // s
+  const std::vector<Vec3>* x = nullptr;  // m, ball centres
+  std::vector<Index> i, j;
+  std::vector<double> normal_force, shear_force;  // N
+  std::vector<std::uint8_t> sliding, same_agglomerate;
+};
+
+// Throws std::invalid_argument on inconsistent sizes or ball indices, std::runtime_error when
+// the file cannot be written.
+void write_contacts_vtp(const std::string& path, const ContactFrameData& contacts);
+
+// The contacts file of a frame file: "frames/frame_000120.vtp" -> "frames/contacts_000120.vtp".
+std::string contacts_path_for(const std::string& frame_path);
+
 // "frame_000120.vtp": the frame file name of a step, at least 6 digits, in step order.
 std::string frame_file_name(std::int64_t step);
 
-// A ParaView .pvd time collection, rewritten whole on every add() through a temporary file
-// (pvd_path + ".tmp") and a rename, so that at any instant, even if the process is killed,
-// pvd_path is a complete collection listing every frame added so far. The constructor writes an
-// empty collection (replacing an existing file). Times must strictly increase (ParaView keys
-// frames by time); file names are relative to the .pvd's directory.
+// A ParaView .pvd time collection that is valid at every instant, even if the process is
+// killed, and costs about the same per frame however many frames it lists. Times must strictly
+// increase (ParaView keys frames by time); file names are relative to the .pvd's directory.
+//
+// Layout: the XML header, one DataSet line per frame, the closing tail. A line is placed so that
+// it and the tail end within the same 4096-byte page of the file; a line that would not is moved
+// to the start of the next page by a run of spaces (whitespace between elements is valid XML).
+// The bytes are a function of the list alone, so a resumed run's file equals a straight run's.
+// add() then writes the new line and the tail over the old tail in one pwrite(2) that stays
+// inside one page: Linux copies a write to a regular file page by page and a fatal signal can
+// stop it only between pages, so a kill leaves the old or the new collection. When the new line
+// starts a page, the whole file is rewritten instead, through pvd_path + ".tmp" and a rename;
+// that happens once per ~40 frames.
 class PvdWriter {
  public:
-  // Starts the collection with `entries` (a resumed run's frames so far) and writes it.
+  // Writes the collection with `entries` (a resumed run's frames so far; replaces any file).
   explicit PvdWriter(std::string pvd_path, std::vector<std::pair<double, std::string>> entries = {});
+  ~PvdWriter();
+  PvdWriter(const PvdWriter&) = delete;
+  PvdWriter& operator=(const PvdWriter&) = delete;
   const std::vector<std::pair<double, std::string>>& entries() const { return entries_; }
   // Lists `relative_file` at `time` (s). Throws std::invalid_argument if time is not finite
   // or not greater than the previous time, std::runtime_error if the file cannot be written.
   void add(double time, const std::string& relative_file);
 
  private:
-  void rewrite() const;
+  void rewrite();
 
   std::string path_;
   std::vector<std::pair<double, std::string>> entries_;  // (time s, relative file)
+  int fd_ = -1;                // open on path_ for the in-page writes
+  std::int64_t tail_at_ = 0;   // byte offset of the closing tail
 };
 
 }  // namespace crumble

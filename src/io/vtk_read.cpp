@@ -11,11 +11,14 @@
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
+#include <vtkXMLDataElement.h>
+#include <vtkXMLDataParser.h>
 #include <vtkXMLPolyDataReader.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -190,6 +193,37 @@ FrameRead read_frame_vtp(const std::string& path, std::optional<double> density)
                ? time->GetComponent(0, 0)
                : std::numeric_limits<double>::quiet_NaN();
   return f;
+}
+
+std::vector<std::pair<double, std::string>> read_pvd(const std::string& path) {
+  vtkNew<vtkXMLDataParser> parser;
+  vtkNew<MessageCollector> messages;
+  parser->AddObserver(vtkCommand::ErrorEvent, messages);
+  parser->SetFileName(path.c_str());
+  if (!std::filesystem::is_regular_file(path)) fail(path, "no such file");
+  if (parser->Parse() != 1) {
+    fail(path, "not well-formed XML" +
+                   (messages->messages.empty() ? std::string() : " (" + messages->messages[0] + ")"));
+  }
+  vtkXMLDataElement* root = parser->GetRootElement();
+  const char* type = root != nullptr ? root->GetAttribute("type") : nullptr;
+  vtkXMLDataElement* collection =
+      root != nullptr ? root->FindNestedElementWithName("Collection") : nullptr;
+  if (type == nullptr || std::string(type) != "Collection" || collection == nullptr) {
+    fail(path, "not a VTK Collection (.pvd) file");
+  }
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  std::vector<std::pair<double, std::string>> out;
+  for (int k = 0; k < collection->GetNumberOfNestedElements(); ++k) {
+    vtkXMLDataElement* e = collection->GetNestedElement(k);
+    const char* t = e->GetAttribute("timestep");
+    const char* file = e->GetAttribute("file");
+    if (std::string(e->GetName()) != "DataSet" || t == nullptr || file == nullptr) {
+      fail(path, "entry " + std::to_string(k) + " is not a DataSet with a timestep and a file");
+    }
+    out.emplace_back(std::strtod(t, nullptr), (folder / file).string());
+  }
+  return out;
 }
 
 }  // namespace crumble

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/vec.hpp"
@@ -34,5 +35,10 @@ struct FrameRead {
 // malformed (unreadable or truncated file, no points, no "radius", a non-positive radius, a line
 // that is not 2 points, a bond to a missing ball, an array of the wrong size).
 FrameRead read_frame_vtp(const std::string& path, std::optional<double> density = std::nullopt);
+
+// The DataSet entries of a .pvd collection in file order: (time s, file), each file as written
+// in the collection resolved against the .pvd's folder. Throws std::runtime_error naming the
+// file when it is not a VTK Collection or an entry lacks its time or file.
+std::vector<std::pair<double, std::string>> read_pvd(const std::string& path);
 
 }  // namespace crumble

@@ -1,7 +1,7 @@
 #!/bin/sh
 # Checkpoint and restart for real: a crushing triaxial run killed with SIGKILL twice
 # and resumed each time ends with the same state hash as the run that never stopped, and its
-# history, breaks, PSD, final state and frame list are byte for byte the same (no row lost or
+# history, breaks, PSD, final state, frame lists and contact network are byte for byte the same (no row lost or
 # written twice). A SIGTERM writes a checkpoint that resumes too. Bad resumes are refused.
 #   test_resume.sh SOURCE_DIR CRUMBLE_BINARY WORK_DIR
 set -u
@@ -48,9 +48,14 @@ run_and_kill 3
 "$crumble" run "$scene" --resume "$work/killed" >> "$work/killed.log" 2>&1 || fail "resume failed: $(tail -3 "$work/killed.log")"
 [ "$(state_hash "$work/killed")" = "$want" ] || fail "resumed state hash $(state_hash "$work/killed") != $want"
 grep -q '"resumed_from_step": [0-9]' "$work/killed/summary.json" || fail "summary does not say where it resumed"
-for f in history.csv walls.csv breaks.csv psd.csv final.csv frames.pvd walls.pvd; do
+for f in history.csv walls.csv breaks.csv psd.csv final.csv frames.pvd walls.pvd contacts.pvd; do
   cmp -s "$work/straight/$f" "$work/killed/$f" || fail "$f differs after kill -9 and resume"
 done
+# Every frame has its contact network (frame_contacts = true), and the last one is the same.
+[ "$(ls "$work/killed/frames" | grep -c '^contacts_')" -eq "$(ls "$work/killed/frames" | grep -c '^frame_')" ] ||
+  fail "not every frame has a contacts file"
+last=$(ls "$work/straight/frames" | grep '^contacts_' | tail -n 1)
+cmp -s "$work/straight/frames/$last" "$work/killed/frames/$last" || fail "$last differs after kill -9 and resume"
 [ "$(wc -l < "$work/straight/breaks.csv")" -gt 1 ] || fail "no bond broke: the test must crush"
 
 # SIGTERM: exit 130, a checkpoint is written, and the run resumes to the same end.

@@ -23,7 +23,7 @@ TEST(Analyze, FrameGivesTheInRunFragments) {
 
   const std::string dir = CRUMBLE_BINARY_DIR "/test_analyze_out";
   std::filesystem::remove_all(dir);
-  FrameSeries frames(dir);
+  FrameSeries frames(dir, false);
   frames.write(sim.scene, in_run);
   const FrameRead fr = read_frame_vtp(dir + "/frames/" + frame_file_name(sim.scene.step));
   const Fragments read = find_fragments(fr.x, fr.r, fr.mass, fr.bond_i, fr.bond_j, fr.intact);

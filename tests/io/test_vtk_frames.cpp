@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <vtkCellArray.h>
@@ -437,6 +438,46 @@ TEST(Pvd, ListsEveryFrameWithItsExactTimeAfterEachAdd) {
   pvd.add(0.5, "frames/a&b.vtp");
   EXPECT_EQ(parse_pvd(d / "frames.pvd").back().second, "frames/a&b.vtp");
   expect_complete(d / "frames.pvd", 4);
+}
+
+std::string file_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Appending frame by frame gives the bytes of a writer started with the whole list (what a
+// resumed run writes), the collection parses after every add, and the file is replaced (a new
+// inode, the whole-file rewrite) only when a line starts a new 4096-byte page: at most once per
+// page of file, where rewriting at every add would replace it 600 times.
+TEST(Pvd, AppendsInPlaceAndEqualsTheWholeList) {
+  const fs::path d = test_dir();
+  fs::create_directories(d / "frames");
+  write_frame_vtp(d / "frames" / "frame.vtp", five_balls().frame(0, 0.0));
+  std::vector<std::pair<double, std::string>> list;
+  PvdWriter pvd((d / "frames.pvd").string());
+  int replaced = 0;
+  struct stat st{};
+  ASSERT_EQ(::stat((d / "frames.pvd").c_str(), &st), 0);
+  ino_t inode = st.st_ino;
+  for (int k = 0; k < 600; ++k) {
+    const double t = 1e-3 * (k + 1) / 3.0;  // s; times with long decimals give uneven lines
+    list.emplace_back(t, "frames/frame.vtp");
+    pvd.add(t, "frames/frame.vtp");
+    ASSERT_EQ(::stat((d / "frames.pvd").c_str(), &st), 0);
+    if (st.st_ino != inode) ++replaced;
+    inode = st.st_ino;
+    if (k % 7 == 0 || k == 599) {
+      const auto entries = parse_pvd(d / "frames.pvd");
+      ASSERT_EQ(entries.size(), std::size_t(k + 1));
+      EXPECT_EQ(bits(entries.back().first), bits(t));
+    }
+  }
+  const std::string appended = file_bytes(d / "frames.pvd");
+  EXPECT_LE(replaced, int(appended.size() / 4096) + 1);
+  EXPECT_GE(replaced, 1);  // 600 lines of ~80 bytes fill many pages: the page roll was exercised
+  { PvdWriter whole((d / "whole.pvd").string(), list); }
+  EXPECT_EQ(file_bytes(d / "whole.pvd"), appended);
+  expect_complete(d / "frames.pvd", 600);
 }
 
 // A child process adds frames until it is killed with SIGKILL at an arbitrary point; the .pvd

@@ -3,7 +3,8 @@
 //   bench_engine scene FILE [steps=400] [repeats=3] [frames_every=0]
 //       a scene file (e.g. the peer scene of peer_scene/make.sh), stepped with step() after
 //       10 untimed warm-up steps; frames_every > 0 writes a VTK frame (balls, bonds, walls and
-//       fragments, as `crumble run` does) every that many steps, its cost included.
+//       fragments, as `crumble run` does) every that many steps, its cost included, with the
+//       contact network when the scene's [output] frame_contacts is true.
 //   bench_engine pack [n_per_edge=31] [steps=300] [repeats=3] [press=0.003] [frames_every=0]
 //       n^3 frictional balls of radius 0.4-0.5 mm on a cubic lattice of spacing 0.9 mm, friction
 //       0.5, damping 0.7, pressed by the six walls (closing at 0.05 m/s each) by `press` of the
@@ -59,11 +60,12 @@ struct Timing {
 };
 
 // Steps `sim` repeats x steps times; returns the medians and prints every repeat.
-Timing time_steps(Simulation& sim, int steps, int repeats, int frames_every, const char* label) {
+Timing time_steps(Simulation& sim, int steps, int repeats, int frames_every, const char* label,
+                  bool contacts = false) {
 #ifdef CRUMBLE_HAVE_VTK
   std::unique_ptr<FrameSeries> frames;
   const std::string dir = (std::filesystem::temp_directory_path() / "crumble_bench_frames").string();
-  if (frames_every > 0) frames = std::make_unique<FrameSeries>(dir);
+  if (frames_every > 0) frames = std::make_unique<FrameSeries>(dir, contacts);
 #else
   if (frames_every > 0) {
     std::fprintf(stderr, "bench_engine: built without VTK, frames_every must be 0\n");
@@ -172,9 +174,10 @@ double peak_flops_per_ns() {
 int arg_int(int argc, char** argv, int k, int def) { return argc > k ? std::atoi(argv[k]) : def; }
 
 // Describes the scene, times it and prints the medians.
-void time_and_report(Simulation& sim, int steps, int repeats, int frames_every, const char* label) {
+void time_and_report(Simulation& sim, int steps, int repeats, int frames_every, const char* label,
+                     bool contacts = false) {
   describe(sim);
-  const Timing t = time_steps(sim, steps, repeats, frames_every, label);
+  const Timing t = time_steps(sim, steps, repeats, frames_every, label, contacts);
   std::printf("median %.1f ns per ball-step wall, %.1f cpu (%d repeats of %d steps, frames every %d)\n",
               t.wall_ns, t.cpu_ns, repeats, steps, frames_every);
 }
@@ -197,9 +200,10 @@ int main(int argc, char** argv) {
   if (mode == "scene" && argc > 2) {
     const int steps = arg_int(argc, argv, 3, 400), repeats = arg_int(argc, argv, 4, 3);
     const int frames_every = arg_int(argc, argv, 5, 0);
-    Simulation sim = build_simulation(read_scene(argv[2]));
+    const SceneSpec spec = read_scene(argv[2]);
+    Simulation sim = build_simulation(spec);
     for (int s = 0; s < 10; ++s) step(sim);
-    time_and_report(sim, steps, repeats, frames_every, "scene");
+    time_and_report(sim, steps, repeats, frames_every, "scene", spec.output.frame_contacts);
   } else if (mode == "pack") {
     const int n = arg_int(argc, argv, 2, 31), steps = arg_int(argc, argv, 3, 300);
     const int repeats = arg_int(argc, argv, 4, 3);
