@@ -4,6 +4,7 @@
 //   crumble check SCENE.toml [--set KEY=VALUE ...]
 //   crumble analyze FRAME.vtp [--density RHO]
 //   crumble --version
+#include <numbers>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -18,6 +19,7 @@
 #include <sstream>
 
 #include "breakage/psd.hpp"
+#include "core/fnv1a.hpp"
 #include "engine/scene_build.hpp"
 #include "io/checkpoint.hpp"
 #include "io/prepared.hpp"
@@ -35,11 +37,6 @@ namespace {
 // Set by SIGINT/SIGTERM: the run finishes its step, writes its files and exits with 130.
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop = true; }
-
-std::uint64_t fnv1a(const std::string& text, std::uint64_t h = 1469598103934665603ull) {
-  for (unsigned char c : text) { h ^= c; h *= 1099511628211ull; }
-  return h;
-}
 
 std::string hex(std::uint64_t h) {
   char buf[20];
@@ -137,7 +134,7 @@ void print_plan(const SceneSpec& spec, const Simulation& sim, const BuildReport&
   else std::printf("             density scaling off\n");
   std::printf("             divergence     non-finite, moved > r, energy, wall overlap and crossing every step; ball overlap every %lld\n", (long long)kOverlapStride);
   std::printf("kernels      %s: %s per instruction, the fastest set this CPU runs (every set gives the same bits)\n",
-              kernels_name(kernels()), kernels() == Kernels::sse2 ? "2 pairs or balls" : "4 pairs or balls");
+              instruction_set_name(instruction_set()), instruction_set() == InstructionSet::sse2 ? "2 pairs or balls" : "4 pairs or balls");
 }
 
 void print_progress(const Progress& p) {
@@ -266,7 +263,7 @@ int cmd_run(const std::string& path, std::string out_dir, const std::vector<std:
     origin.resumed_from = sim.scene.step;
     std::printf("resumed      %s at step %lld: stage '%s' after %lld of its steps\n", checkpoint_path(resume_dir).c_str(),
                 (long long)sim.scene.step, progress.stage < spec.stages.size() ? spec.stages[progress.stage].name.c_str() : "(done)",
-                (long long)progress.k);
+                (long long)progress.steps_in_stage);
   } else if (!from.empty()) {
     Checkpoint c = read_prepared_file(from, spec);
     if (c.commit != CRUMBLE_COMMIT)
@@ -404,7 +401,7 @@ int cmd_analyze(const std::string& path, double density) {
 #ifdef CRUMBLE_HAVE_VTK
   const FrameRead fr = read_frame_vtp(path);
   std::vector<double> mass(fr.x.size());
-  for (std::size_t a = 0; a < fr.x.size(); ++a) mass[a] = density * 4.0 / 3.0 * 3.14159265358979323846 * fr.r[a] * fr.r[a] * fr.r[a];
+  for (std::size_t a = 0; a < fr.x.size(); ++a) mass[a] = density * 4.0 / 3.0 * std::numbers::pi * fr.r[a] * fr.r[a] * fr.r[a];
   const Fragments f = find_fragments(fr.x, fr.r, mass, fr.bond_i, fr.bond_j, fr.intact);
   std::printf("frame %s: step %lld, time %.9g s, %zu balls, %zu bonds, %zu fragments\n", path.c_str(),
               (long long)fr.step, fr.time, fr.x.size(), fr.bond_i.size(), f.list.size());

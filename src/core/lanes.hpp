@@ -100,7 +100,7 @@ inline Vec3 lane0(const V3<Lane2>& a) { return {a.x.lane0(), a.y.lane0(), a.z.la
 inline Vec3 lane1(const V3<Lane2>& a) { return {a.x.lane1(), a.y.lane1(), a.z.lane1()}; }
 
 // Any width: lane k of gather<L>(f) is f(k), with L::of (one insert per lane, no store-to-load
-// round trip); Spill<L> takes a lane value apart (one store, then plain loads).
+// round trip); Unpacked<L> takes a lane value apart (one store, then plain loads).
 template <class L, class F>
 inline L gather(F&& f) {
   return [&]<std::size_t... k>(std::index_sequence<k...>) {
@@ -141,9 +141,9 @@ inline void store_rows(double* const* row, const Lane2* v) {
 }
 
 template <class L>
-struct Spill {
+struct Unpacked {
   alignas(32) double lane[L::width];
-  explicit Spill(L a) { a.store(lane); }
+  explicit Unpacked(L a) { a.store(lane); }
 };
 // W consecutive Vec3 (3 W doubles in a row, as in a std::vector<Vec3>) to and from lanes, lane
 // k being p[k]: three loads and a transpose (Lane4: core/lanes_avx.hpp).
@@ -160,9 +160,9 @@ inline void store_vec3s(Vec3* p, const V3<Lane2>& a) {
   _mm_storeu_pd(d + 4, _mm_unpackhi_pd(a.y.v, a.z.v));
 }
 template <class L>
-struct Spill3 {
-  Spill<L> x, y, z;
-  explicit Spill3(const V3<L>& a) : x(a.x), y(a.y), z(a.z) {}
+struct Unpacked3 {
+  Unpacked<L> x, y, z;
+  explicit Unpacked3(const V3<L>& a) : x(a.x), y(a.y), z(a.z) {}
   Vec3 operator[](int k) const { return {x.lane[k], y.lane[k], z.lane[k]}; }
 };
 

@@ -36,10 +36,10 @@ inline PairLanes<L> pair_lanes(F&& f) {
 }
 // And back, pair by pair.
 template <class L>
-struct PairSpill {
-  Spill3<L> xi, xj, vi, vj, wi, wj;
-  Spill<L> Ri, Rj;
-  explicit PairSpill(const PairLanes<L>& k)
+struct UnpackedPair {
+  Unpacked3<L> xi, xj, vi, vj, wi, wj;
+  Unpacked<L> Ri, Rj;
+  explicit UnpackedPair(const PairLanes<L>& k)
       : xi(k.xi), xj(k.xj), vi(k.vi), vj(k.vj), wi(k.wi), wj(k.wj), Ri(k.Ri), Rj(k.Rj) {}
   PairKinematics operator[](int a) const {
     return {xi[a], xj[a], vi[a], vj[a], wi[a], wj[a], Ri.lane[a], Rj.lane[a]};

@@ -1,6 +1,8 @@
 #include "engine/engine.hpp"
 
+#include "core/fnv1a.hpp"
 #include "core/lanes_avx.hpp"
+#include "core/number_text.hpp"
 #include "physics/damping_local.hpp"
 #include "physics/leapfrog.hpp"
 
@@ -274,7 +276,7 @@ void bond_pass(Simulation& sim) {
 [[CRUMBLE_AVX512, gnu::flatten]] void contact_pass4x(Scene& s, EnergyLedger& E) { contact_pass<Lane4>(s, E); }
 [[CRUMBLE_AVX512, gnu::flatten]] void bond_pass4x(Simulation& sim) { bond_pass<Lane4>(sim); }
 
-Kernels kernels_in_use = cpu_has_avx512vl() ? Kernels::avx512 : cpu_has_avx() ? Kernels::avx : Kernels::sse2;
+InstructionSet instruction_set_in_use = cpu_has_avx512vl() ? InstructionSet::avx512 : cpu_has_avx() ? InstructionSet::avx : InstructionSet::sse2;
 
 [[gnu::flatten]] void wall_pass(Scene& s, EnergyLedger& E) {
   for (Wall& W : s.walls) { W.force.setZero(); W.contacts = 0; }
@@ -300,20 +302,20 @@ Kernels kernels_in_use = cpu_has_avx512vl() ? Kernels::avx512 : cpu_has_avx() ? 
 
 }  // namespace
 
-Kernels kernels() { return kernels_in_use; }
+InstructionSet instruction_set() { return instruction_set_in_use; }
 
-bool cpu_runs(Kernels k) {
-  return k == Kernels::sse2 || (k == Kernels::avx && cpu_has_avx()) || (k == Kernels::avx512 && cpu_has_avx512vl());
+bool cpu_runs(InstructionSet k) {
+  return k == InstructionSet::sse2 || (k == InstructionSet::avx && cpu_has_avx()) || (k == InstructionSet::avx512 && cpu_has_avx512vl());
 }
 
-const char* kernels_name(Kernels k) {
-  return k == Kernels::avx512 ? "avx512" : k == Kernels::avx ? "avx" : "sse2";
+const char* instruction_set_name(InstructionSet k) {
+  return k == InstructionSet::avx512 ? "avx512" : k == InstructionSet::avx ? "avx" : "sse2";
 }
 
-void set_kernels(Kernels k) {
+void set_instruction_set(InstructionSet k) {
   if (!cpu_runs(k))
-    throw std::invalid_argument(std::string("kernels: ") + kernels_name(k) + " needs an instruction set this CPU does not report");
-  kernels_in_use = k;
+    throw std::invalid_argument(std::string("kernels: ") + instruction_set_name(k) + " needs an instruction set this CPU does not report");
+  instruction_set_in_use = k;
 }
 
 void compute_forces(Simulation& sim) {
@@ -323,10 +325,10 @@ void compute_forces(Simulation& sim) {
   for (std::size_t a = 0; a < N; ++a) { s.f[a].setZero(); s.t[a].setZero(); }
 
   // The order of the sums onto each ball: contacts, then bonds, each in (i, j) order, then walls.
-  switch (kernels_in_use) {
-    case Kernels::avx512: contact_pass4x(s, E); bond_pass4x(sim); break;
-    case Kernels::avx: contact_pass4(s, E); bond_pass4(sim); break;
-    case Kernels::sse2: contact_pass2(s, E); bond_pass2(sim); break;
+  switch (instruction_set_in_use) {
+    case InstructionSet::avx512: contact_pass4x(s, E); bond_pass4x(sim); break;
+    case InstructionSet::avx: contact_pass4(s, E); bond_pass4(sim); break;
+    case InstructionSet::sse2: contact_pass2(s, E); bond_pass2(sim); break;
   }
   wall_pass(s, E);
 }
@@ -361,11 +363,7 @@ bool can_spin(const Scene& s) {
 
 namespace {
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
-  return buf;
-}
+std::string num(double v) { return short_text(v, 3); }
 
 constexpr const char* kLowerDt =
     "lower run.dt_safety (or run.dt), or check stiffnesses, masses and initial overlaps";
@@ -445,11 +443,11 @@ struct BallSums {
 void integrate_one(Scene& s, std::size_t a, BallSums& sum, bool book, bool rotation, bool weightless) {
   const double dt = s.dt;
   const Vec3 weight = weightless ? Vec3::Zero() : Vec3(s.gravity / s.inv_m[a] / s.density_scaling);
-  FreeBall<double> b{V3<double>(s.v[a]), V3<double>(s.w[a]), V3<double>(s.f_book[a]),
-                     V3<double>(s.m_book[a]), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  FreeBall<double> b{V3<double>(s.v[a]), V3<double>(s.w[a]), V3<double>(s.f_damping_last[a]),
+                     V3<double>(s.m_damping_last[a]), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   integrate_free(b, V3<double>(s.f[a]), V3<double>(s.t[a]), V3<double>(s.f_applied[a] + weight),
                  V3<double>(s.m_applied[a]), s.inv_m[a], s.inv_I[a], s.damping, dt, rotation);
-  // One degree of freedom: u its velocity (spin), booked its f_book (m_book), load the pair
+  // One degree of freedom: u its velocity (spin), booked its f_damping_last (m_damping_last), load the pair
   // and wall force (moment), inv its inverse inertia; the rest from integrate_free.
   auto finish = [&](bool held, Vec3& u, Vec3& booked, const Vec3& load, double inv, const V3<double>& u_new,
                     const V3<double>& booked_new, double damping, double body, double kinetic) {
@@ -467,10 +465,10 @@ void integrate_one(Scene& s, std::size_t a, BallSums& sum, bool book, bool rotat
     sum.kinetic += kinetic;
     u = u_new.vec();
   };
-  finish(s.fixed[a] & kFixTranslation, s.v[a], s.f_book[a], s.f[a], s.inv_m[a], b.v, b.f_book,
+  finish(s.fixed[a] & kFixTranslation, s.v[a], s.f_damping_last[a], s.f[a], s.inv_m[a], b.v, b.f_damping_last,
          b.damping_t, b.body_t, b.kinetic_t);
   if (rotation)
-    finish(s.fixed[a] & kFixRotation, s.w[a], s.m_book[a], s.t[a], s.inv_I[a], b.w, b.m_book,
+    finish(s.fixed[a] & kFixRotation, s.w[a], s.m_damping_last[a], s.t[a], s.inv_I[a], b.w, b.m_damping_last,
            b.damping_r, b.body_r, b.kinetic_r);
   s.x[a] += dt * s.v[a];
 }
@@ -507,17 +505,17 @@ std::size_t integrate_balls(Scene& s, BallSums& sum, bool book, bool rotation, b
     } else {  // + 0 as in integrate_one: a -0 component becomes +0, the same bits
       f_body = f_body + V3<L>(L(0.0), L(0.0), L(0.0));
     }
-    FreeBall<L> b{of3(s.v), of3(s.w), of3(s.f_book), of3(s.m_book), L(0.0), L(0.0), L(0.0), L(0.0), L(0.0), L(0.0)};
+    FreeBall<L> b{of3(s.v), of3(s.w), of3(s.f_damping_last), of3(s.m_damping_last), L(0.0), L(0.0), L(0.0), L(0.0), L(0.0), L(0.0)};
     integrate_free(b, of3(s.f), of3(s.t), f_body, of3(s.m_applied), inv_m, of(s.inv_I), s.damping, dt, rotation);
     store_vec3s(s.x.data() + a0, of3(s.x) + L(dt) * b.v);
     store_vec3s(s.v.data() + a0, b.v);
-    if (book) store_vec3s(s.f_book.data() + a0, b.f_book);
+    if (book) store_vec3s(s.f_damping_last.data() + a0, b.f_damping_last);
     if (rotation) {
       store_vec3s(s.w.data() + a0, b.w);
-      if (book) store_vec3s(s.m_book.data() + a0, b.m_book);
+      if (book) store_vec3s(s.m_damping_last.data() + a0, b.m_damping_last);
     }
-    const Spill<L> damping_t(b.damping_t), body_t(b.body_t), kinetic_t(b.kinetic_t);
-    const Spill<L> damping_r(b.damping_r), body_r(b.body_r), kinetic_r(b.kinetic_r);
+    const Unpacked<L> damping_t(b.damping_t), body_t(b.body_t), kinetic_t(b.kinetic_t);
+    const Unpacked<L> damping_r(b.damping_r), body_r(b.body_r), kinetic_r(b.kinetic_r);
     for (int k = 0; k < W; ++k) {
       if (book) sum.damping -= damping_t.lane[k];
       sum.body += body_t.lane[k];
@@ -564,8 +562,8 @@ void advance(Simulation& sim) {
   const bool weightless = std::memcmp(s.gravity.data(), Vec3::Zero().eval().data(), sizeof(Vec3)) == 0;
   BallSums sum{0.0, E.boundary, E.damping, E.body};
   const std::size_t far =
-      kernels_in_use == Kernels::avx512 ? integrate_balls4x(s, sum, E.on, sim.rotation, weightless)
-      : kernels_in_use == Kernels::avx  ? integrate_balls4(s, sum, E.on, sim.rotation, weightless)
+      instruction_set_in_use == InstructionSet::avx512 ? integrate_balls4x(s, sum, E.on, sim.rotation, weightless)
+      : instruction_set_in_use == InstructionSet::avx  ? integrate_balls4(s, sum, E.on, sim.rotation, weightless)
                                         : integrate_balls2(s, sum, E.on, sim.rotation, weightless);
   const double kinetic = sum.kinetic;
   E.boundary = sum.boundary;
@@ -636,11 +634,8 @@ double unbalanced_force_ratio(const Scene& s) {
 }
 
 std::uint64_t state_hash(const Scene& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  auto mix = [&](const void* p, std::size_t n) {
-    const unsigned char* c = static_cast<const unsigned char*>(p);
-    for (std::size_t k = 0; k < n; ++k) { h ^= c[k]; h *= 1099511628211ull; }
-  };
+  std::uint64_t h = kFnv1aOffset;
+  auto mix = [&](const void* p, std::size_t n) { h = fnv1a(p, n, h); };
   for (std::size_t a = 0; a < s.size(); ++a) {
     mix(s.x[a].data(), 3 * sizeof(double));
     mix(s.v[a].data(), 3 * sizeof(double));

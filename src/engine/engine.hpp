@@ -70,13 +70,13 @@ double critical_time_step(const Scene& s);
 // per instruction with SSE2, which every x86-64 CPU has; four with AVX; four with AVX-512VL's
 // 32 registers. All give the same bits (the lane tests and test_determinism check it): the
 // choice changes only the speed. Process-wide; by default the fastest this CPU runs.
-// set_kernels picks one (benchmarks, tests) and throws std::invalid_argument for a set this
+// set_instruction_set picks one (benchmarks, tests) and throws std::invalid_argument for a set this
 // CPU cannot run.
-enum class Kernels { sse2, avx, avx512 };
-Kernels kernels();
-void set_kernels(Kernels k);
-bool cpu_runs(Kernels k);
-const char* kernels_name(Kernels k);  // "sse2", "avx", "avx512"
+enum class InstructionSet { sse2, avx, avx512 };
+InstructionSet instruction_set();
+void set_instruction_set(InstructionSet k);
+bool cpu_runs(InstructionSet k);
+const char* instruction_set_name(InstructionSet k);  // "sse2", "avx", "avx512"
 
 // Pair, bond and wall forces at step n (positions x(n), velocities v(n-1/2)); books friction
 // and released energies.

@@ -53,7 +53,9 @@ struct Scene {
   std::vector<Vec3> x, v, w;
   std::vector<Vec3> f, t;            // N, N m: pair and wall forces at this step
   std::vector<Vec3> f_applied, m_applied;  // N, N m: constant loads from the scene
-  std::vector<Vec3> f_book, m_book;  // forces whose work the ledger books (see engine.cpp)
+  // N, N m: each ball's local damping force and moment of the last step, for the trapezoidal
+  // damping work of the ledger (MODEL section 7; physics/leapfrog.hpp)
+  std::vector<Vec3> f_damping_last, m_damping_last;
   std::vector<double> r;             // m
   std::vector<double> mass;          // kg, true mass (fragments, PSD)
   std::vector<double> inv_m, inv_I;  // 1/kg, 1/(kg m^2) of the integrated (density-scaled) inertia

@@ -3,16 +3,16 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <numeric>
 
-#include "io/scene_toml.hpp"
+#include "spec/scene_error.hpp"
 #include "specimen/specimen.hpp"
 
 namespace crumble {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 // The six box walls in the order has_box expects; z+ is the top platen.
 constexpr const char* kBoxWallNames[6] = {"x-", "x+", "y-", "y+", "z-", "z+"};
 
@@ -20,7 +20,7 @@ Vec3 vec(const Array3& a) { return {a[0], a[1], a[2]}; }
 
 void add_ball(Scene& s, const MaterialSpec& m, const Vec3& x, double r, Index agglomerate,
               double density_scaling) {
-  const double mass = m.density * 4.0 / 3.0 * kPi * r * r * r;
+  const double mass = m.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
   const double inertia = 0.4 * mass * r * r;
   s.x.push_back(x);
   s.v.push_back(Vec3::Zero());
@@ -29,8 +29,8 @@ void add_ball(Scene& s, const MaterialSpec& m, const Vec3& x, double r, Index ag
   s.t.push_back(Vec3::Zero());
   s.f_applied.push_back(Vec3::Zero());
   s.m_applied.push_back(Vec3::Zero());
-  s.f_book.push_back(Vec3::Zero());
-  s.m_book.push_back(Vec3::Zero());
+  s.f_damping_last.push_back(Vec3::Zero());
+  s.m_damping_last.push_back(Vec3::Zero());
   s.r.push_back(r);
   s.mass.push_back(mass);
   s.inv_m.push_back(1.0 / (mass * density_scaling));

@@ -11,6 +11,8 @@
 #include <sstream>
 #include <type_traits>
 
+#include "core/fnv1a.hpp"
+
 namespace crumble {
 
 namespace {
@@ -35,12 +37,6 @@ static_assert(sizeof(RunProgress) == 408, "update visit(RunProgress) in checkpoi
 static_assert(sizeof(StageResult) == 336, "update visit(StageResult) in checkpoint.cpp");
 static_assert(sizeof(Fragment) == 24, "update visit(RunProgress)'s fragments in checkpoint.cpp");
 static_assert(sizeof(OutputCursor) == 80, "update visit(OutputCursor) in checkpoint.cpp");
-
-std::uint64_t fnv1a(const char* p, std::size_t n) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (std::size_t k = 0; k < n; ++k) { h ^= static_cast<unsigned char>(p[k]); h *= 1099511628211ull; }
-  return h;
-}
 
 // Appends fields to a byte string.
 struct Writer {
@@ -148,7 +144,7 @@ template <class A, class S> void visit_row(A& a, S& r) {
   a(r.breakage_index); a(r.breakage_index_hardin); a(r.fragments); visit_ledger(a, r.E);
 }
 template <class A, class S> void visit_scene(A& a, S& s) {
-  a(s.x); a(s.v); a(s.w); a(s.f); a(s.t); a(s.f_applied); a(s.m_applied); a(s.f_book); a(s.m_book);
+  a(s.x); a(s.v); a(s.w); a(s.f); a(s.t); a(s.f_applied); a(s.m_applied); a(s.f_damping_last); a(s.m_damping_last);
   a(s.r); a(s.mass); a(s.inv_m); a(s.inv_I); a(s.kn); a(s.ks); a(s.mu); a(s.fixed); a(s.agglomerate);
   a.seq(s.pairs, [&](auto& p) { visit_pair(a, p); });
   a.seq(s.wall_pairs, [&](auto& p) { visit_wall_pair(a, p); });
@@ -174,7 +170,7 @@ template <class A, class S> void visit_result(A& a, S& r) {
   a(r.bonds_broken); a(r.bonds_overstressed); visit_row(a, r.last);
 }
 template <class A, class S> void visit_progress(A& a, S& p) {
-  a(p.stage); a(p.begun); a(p.k); a(p.ref.L0); a(p.ref.bonds_intact0);
+  a(p.stage); a(p.begun); a(p.steps_in_stage); a(p.ref.L0); a(p.ref.bonds_intact0);
   a.seq(p.ref.fragments0, [&](auto& f) { a(f.label); a(f.balls); a(f.mass); a(f.D); });
   a(p.bonds_intact_at_start); a(p.next_psd); a(p.next_frame_strain); a(p.done); a(p.worst);
   a(p.ratio); a(p.seconds_before); visit_row(a, p.last);
@@ -199,7 +195,7 @@ void check_consistent(const Simulation& sim, const std::string& source) {
   auto bad = [&](const std::string& what) {
     throw CheckpointError(source + ": malformed payload (" + what + "); not loaded");
   };
-  for (const auto* a : {&s.v, &s.w, &s.f, &s.t, &s.f_applied, &s.m_applied, &s.f_book, &s.m_book})
+  for (const auto* a : {&s.v, &s.w, &s.f, &s.t, &s.f_applied, &s.m_applied, &s.f_damping_last, &s.m_damping_last})
     if (a->size() != n) bad("a ball array of another length than the positions");
   for (const auto* a : {&s.r, &s.mass, &s.inv_m, &s.inv_I, &s.kn, &s.ks, &s.mu})
     if (a->size() != n) bad("a ball array of another length than the positions");

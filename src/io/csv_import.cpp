@@ -17,6 +17,8 @@
 #include <tuple>
 #include <utility>
 
+#include "core/number_text.hpp"
+
 namespace crumble {
 namespace {
 
@@ -28,12 +30,6 @@ namespace {
 }
 
 std::string quoted(std::string_view s) { return "'" + std::string(s) + "'"; }
-
-// Shortest text that reads back as the same double.
-std::string num_text(double x) {
-  char buf[32];
-  return std::string(buf, std::to_chars(buf, buf + sizeof buf, x).ptr);
-}
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
@@ -188,7 +184,7 @@ std::vector<BallSpec> read_balls_csv(const std::string& path, int material) {
     b.material = material;
     for (std::size_t e = 0; e < 3; ++e) b.position[e] = csv.real(X + e);
     b.radius = csv.real(R);
-    if (!(b.radius > 0)) csv.fail(R, num_text(b.radius) + " m is not positive", "a radius > 0 (m)");
+    if (!(b.radius > 0)) csv.fail(R, exact_text(b.radius) + " m is not positive", "a radius > 0 (m)");
     if (csv.has(AGG)) b.agglomerate = int(csv.integer(AGG, -1, INT_MAX, "an agglomerate id (-1: none)"));
     b.line = csv.line();
     balls.push_back(b);

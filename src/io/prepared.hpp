@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "io/checkpoint.hpp"
-#include "io/scene_spec.hpp"
+#include "spec/scene_spec.hpp"
 
 namespace crumble {
 

@@ -16,6 +16,7 @@
 
 #include <unistd.h>
 
+#include "core/number_text.hpp"
 #include "io/csv_import.hpp"
 #include "io/toml_access.hpp"
 

@@ -16,13 +16,10 @@
 #include <string>
 #include <vector>
 
-#include "io/scene_spec.hpp"
+#include "spec/scene_error.hpp"
+#include "spec/scene_spec.hpp"
 
 namespace crumble {
-
-struct SceneError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 // Bytes of physical memory of this machine: the memory limit of read_scene.
 std::uint64_t physical_memory_bytes();

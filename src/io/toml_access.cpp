@@ -9,6 +9,8 @@
 #include <filesystem>
 #include <numeric>
 
+#include "core/number_text.hpp"
+
 namespace crumble::toml_access {
 namespace {
 
@@ -42,18 +44,6 @@ std::string quoted_list(const Keys& keys) {
 
 }  // namespace
 
-std::string num_text(double x) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, r.ptr);
-}
-
-std::string short_text(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", x);
-  return buf;
-}
-
 std::string join(const std::vector<std::string>& items) {
   std::string s;
   for (const auto& it : items) s += (s.empty() ? "" : ", ") + it;
@@ -62,8 +52,8 @@ std::string join(const std::vector<std::string>& items) {
 
 std::string Range::text() const {
   if (lo == -kInf && hi == kInf) return "any finite number";
-  if (hi == kInf) return (lo_open ? "> " : ">= ") + num_text(lo);
-  return (lo_open ? "(" : "[") + num_text(lo) + ", " + num_text(hi) + (hi_open ? ")" : "]");
+  if (hi == kInf) return (lo_open ? "> " : ">= ") + exact_text(lo);
+  return (lo_open ? "(" : "[") + exact_text(lo) + ", " + exact_text(hi) + (hi_open ? ")" : "]");
 }
 
 std::string type_name(const toml::node& n) {
@@ -134,8 +124,8 @@ double Section::to_number(const toml::node& n, std::string_view k, Range r, cons
     x = static_cast<double>(i->get());
   else
     fail_at(n, k, elem + "expected a number, got " + type_name(n), r.text());
-  if (!std::isfinite(x)) fail_at(n, k, elem + num_text(x) + " is not finite", r.text());
-  if (!r.contains(x)) fail_at(n, k, elem + num_text(x) + " is out of range", r.text());
+  if (!std::isfinite(x)) fail_at(n, k, elem + exact_text(x) + " is not finite", r.text());
+  if (!r.contains(x)) fail_at(n, k, elem + exact_text(x) + " is out of range", r.text());
   return x;
 }
 

@@ -13,7 +13,7 @@
 #include <string_view>
 #include <vector>
 
-#include "io/scene_spec.hpp"
+#include "spec/scene_spec.hpp"
 #include "io/scene_toml.hpp"
 
 namespace crumble::toml_access {
@@ -21,8 +21,6 @@ namespace crumble::toml_access {
 using Keys = std::vector<std::string_view>;  // views of string literals
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string num_text(double x);    // shortest text that reads back as the same double (1e-08)
-std::string short_text(double x);  // a few significant digits, for derived quantities
 std::string join(const std::vector<std::string>& items);  // "a, b, c", or "(none)"
 std::string type_name(const toml::node& n);               // "a string", "an array", ...
 

@@ -33,6 +33,8 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include "core/number_text.hpp"
+
 namespace crumble {
 namespace {
 
@@ -164,13 +166,6 @@ std::string xml_escape(const std::string& s) {
   return out;
 }
 
-// Shortest decimal that reads back to the same double (std::to_chars round-trip guarantee).
-std::string exact_decimal(double value) {
-  char buf[32];
-  const auto res = std::to_chars(buf, buf + sizeof buf, value);
-  return std::string(buf, res.ptr);
-}
-
 // The .pvd layout (see PvdWriter in the header).
 constexpr std::int64_t kPvdPage = 4096;  // bytes; Linux copies writes to the page cache per page
 constexpr std::string_view kPvdHeader =
@@ -180,7 +175,7 @@ constexpr std::string_view kPvdHeader =
 constexpr std::string_view kPvdTail = "  </Collection>\n</VTKFile>\n";
 
 std::string dataset_line(double time, const std::string& file) {
-  return "    <DataSet timestep=\"" + exact_decimal(time) + "\" group=\"\" part=\"0\" file=\"" +
+  return "    <DataSet timestep=\"" + exact_text(time) + "\" group=\"\" part=\"0\" file=\"" +
          xml_escape(file) + "\"/>\n";
 }
 
@@ -391,7 +386,7 @@ PvdWriter::~PvdWriter() {
 
 void PvdWriter::add(double time, const std::string& relative_file) {
   if (!std::isfinite(time) || (!entries_.empty() && !(time > entries_.back().first))) {
-    throw std::invalid_argument(path_ + ": frame time " + exact_decimal(time) +
+    throw std::invalid_argument(path_ + ": frame time " + exact_text(time) +
                                 " s must be finite and greater than the previous one");
   }
   const std::string line = dataset_line(time, relative_file);

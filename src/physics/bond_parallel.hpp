@@ -20,6 +20,7 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <numbers>
 
 #include "core/contact_frame.hpp"
 #include "core/lanes.hpp"
@@ -66,17 +67,15 @@ struct BondResult {
   double released;  // J, stored energy of the bond when it broke at this step (else 0)
 };
 
-inline constexpr double bond_pi = 3.14159265358979323846;
-
 // A stress-free bond between two balls at xi and xj (MODEL (22)).
 inline BondState make_bond(const Vec3& xi, const Vec3& xj, double Ri, double Rj,
                            double lambda) {
   BondState s;
   s.Rb = lambda * (Ri < Rj ? Ri : Rj);
   const double Rb2 = s.Rb * s.Rb;
-  s.A = bond_pi * Rb2;
-  s.I = bond_pi * Rb2 * Rb2 / 4.0;
-  s.J = bond_pi * Rb2 * Rb2 / 2.0;
+  s.A = std::numbers::pi * Rb2;
+  s.I = std::numbers::pi * Rb2 * Rb2 / 4.0;
+  s.J = std::numbers::pi * Rb2 * Rb2 / 2.0;
   s.inv_A = 1.0 / s.A;
   s.Rb_by_I = s.Rb / s.I;
   s.Rb_by_J = s.Rb / s.J;
@@ -224,7 +223,7 @@ inline void store(const BondLanes<L>& b, BondState* const* s) {
   for (int a = 0; a < L::width; ++a) row[a] = s[a]->n.data();
   const L n[2] = {b.n.x, b.n.y};
   store_rows<2>(row, n);
-  const Spill<L> nz(b.n.z);
+  const Unpacked<L> nz(b.n.z);
   for (int a = 0; a < L::width; ++a) s[a]->n.z() = nz.lane[a];
 }
 // The row that bond_lanes and store read and write.
@@ -241,10 +240,10 @@ static_assert(offsetof(BondState, I) == offsetof(BondState, A) + 8 &&
               "BondState: the fields from A to n must follow one another (bond_lanes, store)");
 // A step's outputs taken apart by lane.
 template <class L>
-struct BondStepSpill {
-  Spill3<L> Fj, Ti, Tj, dUs, dTs;
-  Spill<L> sigma_max, tau_max, dUn, dTn;
-  explicit BondStepSpill(const BondLanesStep<L>& r)
+struct UnpackedBondStep {
+  Unpacked3<L> Fj, Ti, Tj, dUs, dTs;
+  Unpacked<L> sigma_max, tau_max, dUn, dTn;
+  explicit UnpackedBondStep(const BondLanesStep<L>& r)
       : Fj(r.Fj), Ti(r.Ti), Tj(r.Tj), dUs(r.dUs), dTs(r.dTs), sigma_max(r.sigma_max),
         tau_max(r.tau_max), dUn(r.dUn), dTn(r.dTn) {}
   BondLanesStep<double> operator[](int a) const {
@@ -307,7 +306,7 @@ inline void bond_parallel_steps(const BondParams* const* p, BondState* const* s,
   bool intact = true;
   for (int a = 0; a < L::width; ++a) intact = intact && s[a]->intact;
   if (!intact) {  // not in the engine, which steps only intact bonds on lanes
-    const PairSpill<L> one(k);
+    const UnpackedPair<L> one(k);
     for (int a = 0; a < L::width; ++a) result(a, bond_parallel_step(*p[a], *s[a], one[a], dt));
     return;
   }
@@ -316,15 +315,15 @@ inline void bond_parallel_steps(const BondParams* const* p, BondState* const* s,
   store(b, s);
   // Breaks are rare: while no lane fails, the forces and moments are all that leave the lanes
   // (what bond_outcome returns for a bond that holds).
-  const Spill<L> sigma(r.sigma_max), tau(r.tau_max);
+  const Unpacked<L> sigma(r.sigma_max), tau(r.tau_max);
   bool fails = false;
   for (int a = 0; a < L::width; ++a) fails = fails || bond_fails(*p[a], sigma.lane[a], tau.lane[a]);
   if (fails) {
-    const BondStepSpill<L> lane(r);
+    const UnpackedBondStep<L> lane(r);
     for (int a = 0; a < L::width; ++a) result(a, bond_outcome(*p[a], *s[a], lane[a]));
     return;
   }
-  const Spill3<L> Fj(r.Fj), Ti(r.Ti), Tj(r.Tj);
+  const Unpacked3<L> Fj(r.Fj), Ti(r.Ti), Tj(r.Tj);
   for (int a = 0; a < L::width; ++a)
     result(a, BondResult{-Fj[a], Fj[a], Ti[a], Tj[a], BreakMode::none, 0.0});
 }

@@ -126,8 +126,8 @@ inline ContactLanes<L> contact_lanes(const LinearContactParams* const* p, Contac
 }
 template <class L>
 inline void store(const ContactLanes<L>& c, ContactState* const* s) {
-  const Spill3<L> Fs(c.Fs), n(c.n);
-  const Spill<L> Fn(c.Fn);
+  const Unpacked3<L> Fs(c.Fs), n(c.n);
+  const Unpacked<L> Fn(c.Fn);
   for (int a = 0; a < L::width; ++a) {
     s[a]->Fs = Fs[a]; s[a]->n = n[a]; s[a]->Fn = Fn.lane[a]; s[a]->active = true;
   }
@@ -202,8 +202,8 @@ inline void contact_linear_steps(const LinearContactParams* const* p, ContactSta
   ContactLanes<L> c = contact_lanes<L>(p, s);
   const ContactLanesStep<L> r = contact_lanes_step(c, k, dt);
   store(c, s);
-  const Spill3<L> Fj(r.Fj), Ti(r.Ti), Tj(r.Tj);
-  const Spill<L> slip(r.slip);
+  const Unpacked3<L> Fj(r.Fj), Ti(r.Ti), Tj(r.Tj);
+  const Unpacked<L> slip(r.slip);
   for (int a = 0; a < L::width; ++a) result(a, PairForces{-Fj[a], Fj[a], Ti[a], Tj[a], slip.lane[a]});
 }
 

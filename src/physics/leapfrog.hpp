@@ -18,7 +18,7 @@ namespace crumble {
 template <class T>
 struct FreeBall {
   V3<T> v, w;            // m/s, rad/s: in at n-1/2, out at n+1/2
-  V3<T> f_book, m_book;  // N, N m: in the damping of the last step, out this step's
+  V3<T> f_damping_last, m_damping_last;  // N, N m: local damping force and moment; in the last step's, out this one's
   // This ball's ledger terms (J): damping work (to subtract), body work, kinetic energy; t for
   // translation, r for rotation.
   T damping_t, body_t, kinetic_t, damping_r, body_r, kinetic_r;
@@ -42,14 +42,14 @@ inline void leapfrog_dof(V3<T>& u, V3<T>& book, T& damping, T& body, T& kinetic,
 
 // f, t: pair and wall force and moment; f_body: applied force plus weight; m_applied: applied
 // moment; inv_m, inv_I: of the integrated (density-scaled) inertia; rotation: false when
-// nothing can make the ball spin (w, m_book and the r terms are then left alone).
+// nothing can make the ball spin (w, m_damping_last and the r terms are then left alone).
 template <class T>
 inline void integrate_free(FreeBall<T>& b, const V3<T>& f, const V3<T>& t, const V3<T>& f_body,
                            const V3<T>& m_applied, T inv_m, T inv_I, double alpha, double dt,
                            bool rotation) {
-  leapfrog_dof(b.v, b.f_book, b.damping_t, b.body_t, b.kinetic_t, f + f_body, f_body, inv_m, alpha, dt);
+  leapfrog_dof(b.v, b.f_damping_last, b.damping_t, b.body_t, b.kinetic_t, f + f_body, f_body, inv_m, alpha, dt);
   if (rotation)
-    leapfrog_dof(b.w, b.m_book, b.damping_r, b.body_r, b.kinetic_r, t + m_applied, m_applied, inv_I, alpha, dt);
+    leapfrog_dof(b.w, b.m_damping_last, b.damping_r, b.body_r, b.kinetic_r, t + m_applied, m_applied, inv_I, alpha, dt);
 }
 
 }  // namespace crumble

@@ -36,12 +36,12 @@ void servo_walls(Scene& s, const StageSpec& st, const bool servo_axes[3]) {
 struct StageRunner {
   StageRunner(Simulation& sim_, const SceneSpec& spec_, const RunHooks& hooks_, const StageSpec& st_,
               RunProgress& p_)
-      : sim(sim_), spec(spec_), hooks(hooks_), st(st_), p(p_), k0(p_.k) {}
+      : sim(sim_), spec(spec_), hooks(hooks_), st(st_), p(p_), k0(p_.steps_in_stage) {}
   Simulation& sim;
   const SceneSpec& spec;
   const RunHooks& hooks;
   const StageSpec& st;
-  RunProgress& p;                 // p.k: steps done in this stage
+  RunProgress& p;
   const std::int64_t k0;          // steps the stage had done when this process took it up
   Clock::time_point t0 = Clock::now(), last_progress = t0;
 
@@ -50,7 +50,7 @@ struct StageRunner {
   // Called after each step: history rows, PSD snapshots, frames, checkpoints, progress.
   void observe(bool final_row, double fraction, const std::string& detail) {
     const OutputSpec& out = spec.output;
-    const std::int64_t k = p.k;
+    const std::int64_t k = p.steps_in_stage;
     const bool row_due = final_row || k % out.history_every == 0;
     const double strain = st.kind == StageKind::triaxial
                               ? (p.ref.L0.z() - box_stress(sim.scene, sim.scene.dt).L.z()) / p.ref.L0.z()
@@ -120,11 +120,11 @@ struct StageRunner {
     compute_forces(sim);
     if (servo_axes) servo_walls(sim.scene, st, servo_axes);
     advance(sim);
-    if (p.k == 0) {
+    if (p.steps_in_stage == 0) {
       p.ref.bonds_intact0 = p.bonds_intact_at_start = count_intact(sim.scene);
       p.ref.fragments0 = scene_fragments(sim.scene).list;
     }
-    ++p.k;
+    ++p.steps_in_stage;
   }
 };
 
@@ -150,23 +150,23 @@ std::vector<StageResult> run_stages(Simulation& sim, const SceneSpec& spec, cons
 
     if (st.kind == StageKind::free) {
       const std::int64_t n = st.steps ? *st.steps : std::max<std::int64_t>(1, std::llround(*st.duration / s.dt));
-      while (p.k < n) {
+      while (p.steps_in_stage < n) {
         run.one_step(nullptr);
-        run.observe(p.k == n, double(p.k) / double(n), "");
+        run.observe(p.steps_in_stage == n, double(p.steps_in_stage) / double(n), "");
       }
     } else if (st.kind == StageKind::isotropic) {
       const bool all[3] = {true, true, true};
       if (fresh)
         for (Wall& W : s.walls) W.velocity.setZero();
       while (!p.done) {
-        if (p.k >= st.max_steps)
+        if (p.steps_in_stage >= st.max_steps)
           throw StageFailure(
               "stage '" + st.name + "' did not reach equilibrium within max_steps = " +
               std::to_string(st.max_steps) + format(": worst wall stress %.3g%% off the target (needs %.3g%%), ", 100.0 * p.worst, 100.0 * st.stress_tolerance) +
               format("unbalanced ratio %.3g (needs %.3g); raise max_steps or loosen stress_tolerance / unbalanced_ratio", p.ratio, st.unbalanced_ratio));
         run.one_step(all);
         // Equilibrium check every 100 steps: every wall within tolerance, forces balanced.
-        if (p.k % 100 == 0) {
+        if (p.steps_in_stage % 100 == 0) {
           const BoxStress b = box_stress(s, s.dt);
           p.worst = 0.0;
           for (double sw : b.sigma_wall) p.worst = std::max(p.worst, std::abs(sw - st.confining_stress) / st.confining_stress);
@@ -183,7 +183,7 @@ std::vector<StageResult> run_stages(Simulation& sim, const SceneSpec& spec, cons
       }
       const auto axial_strain = [&] { return (p.ref.L0.z() - box_lengths(s).z()) / p.ref.L0.z(); };
       while (axial_strain() < st.axial_strain) {
-        if (p.k >= st.max_steps)
+        if (p.steps_in_stage >= st.max_steps)
           throw StageFailure("stage '" + st.name + "' reached only " + format("%.4g axial strain", axial_strain()) +
                              " within max_steps = " + std::to_string(st.max_steps));
         run.one_step(lateral);
@@ -197,7 +197,7 @@ std::vector<StageResult> run_stages(Simulation& sim, const SceneSpec& spec, cons
     res.name = st.name;
     res.friction = st.friction ? *st.friction : -1.0;
     res.dt = s.dt;
-    res.steps = p.k;
+    res.steps = p.steps_in_stage;
     res.seconds = run.seconds();
     res.last = p.last;
     res.bonds_intact_at_start = p.bonds_intact_at_start;

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "io/scene_spec.hpp"
+#include "spec/scene_spec.hpp"
 #include "protocol/measure.hpp"
 
 namespace crumble {
@@ -63,7 +63,7 @@ struct StageResult {
 struct RunProgress {
   std::size_t stage = 0;       // index into SceneSpec::stages of the stage under way
   bool begun = false;          // the stage's begin() ran (its references are set)
-  std::int64_t k = 0;          // steps done in this stage
+  std::int64_t steps_in_stage = 0;  // steps done in this stage
   StageReference ref;          // the stage's references (box, N_p, initial PSD)
   std::int64_t bonds_intact_at_start = 0;
   std::size_t next_psd = 0;    // next entry of psd_at_strain to write

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -10,7 +11,6 @@ namespace crumble {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // Radius expansion schedule (MODEL (35)).
 // Start at half the final radii (solid fraction 0.70 / 8 = 0.09, so random centres overlap
@@ -256,7 +256,7 @@ ExoPacking pack_exo_spheres(const SpecimenSpec& spec, Rng& rng) {
   double v_drawn = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     D[i] = sampler.draw(rng);
-    v_drawn += kPi / 6.0 * D[i] * D[i] * D[i];
+    v_drawn += std::numbers::pi / 6.0 * D[i] * D[i] * D[i];
   }
   const double v_box = box.x() * box.y() * box.z();
   ExoPacking out;
@@ -270,7 +270,7 @@ ExoPacking pack_exo_spheres(const SpecimenSpec& spec, Rng& rng) {
                                   std::to_string(2.0 * R) + " m does not fit in the box");
     }
     out.radius[i] = R;
-    v_solid += 4.0 / 3.0 * kPi * R * R * R;
+    v_solid += 4.0 / 3.0 * std::numbers::pi * R * R * R;
     r_sum += R;
     r_min = std::min(r_min, R);
   }

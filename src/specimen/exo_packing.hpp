@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "core/vec.hpp"
-#include "io/scene_spec.hpp"
+#include "spec/scene_spec.hpp"
 #include "specimen/random.hpp"
 
 namespace crumble {

@@ -80,24 +80,24 @@ TEST(Determinism, RigidMotionGivesMovedResult) {
 // set: state, every break and every ledger term.
 TEST(Determinism, EveryKernelSetGivesTheSameBits) {
   const SceneSpec spec = crushing_spec();
-  ASSERT_TRUE(cpu_runs(Kernels::avx)) << "the four-lane kernels need AVX";
-  const Kernels fastest = kernels();
-  std::vector<Kernels> sets{Kernels::sse2, Kernels::avx};
-  if (cpu_runs(Kernels::avx512)) sets.push_back(Kernels::avx512);  // the rest run as avx
+  ASSERT_TRUE(cpu_runs(InstructionSet::avx)) << "the four-lane kernels need AVX";
+  const InstructionSet fastest = instruction_set();
+  std::vector<InstructionSet> sets{InstructionSet::sse2, InstructionSet::avx};
+  if (cpu_runs(InstructionSet::avx512)) sets.push_back(InstructionSet::avx512);  // the rest run as avx
   std::vector<Simulation> runs;
-  for (Kernels k : sets) {
-    std::printf("kernels %s\n", kernels_name(k));
-    set_kernels(k);
+  for (InstructionSet k : sets) {
+    std::printf("kernels %s\n", instruction_set_name(k));
+    set_instruction_set(k);
     runs.push_back(build_simulation(spec));
     run_stages(runs.back(), spec, {});
   }
-  set_kernels(fastest);
+  set_instruction_set(fastest);
   const Simulation& two = runs[0];
   ASSERT_GT(two.breaks.size(), 0u) << "the test needs bonds to break";
   EXPECT_GT(two.ledger.friction, 0.0);  // slips happened, so the slip branch of the kernel ran
   for (std::size_t r = 1; r < runs.size(); ++r) {
     const Simulation& four = runs[r];
-    EXPECT_EQ(state_hash(two.scene), state_hash(four.scene)) << kernels_name(sets[r]);
+    EXPECT_EQ(state_hash(two.scene), state_hash(four.scene)) << instruction_set_name(sets[r]);
     ASSERT_EQ(two.breaks.size(), four.breaks.size());
     for (std::size_t b = 0; b < two.breaks.size(); ++b) {
       EXPECT_EQ(two.breaks[b].step, four.breaks[b].step);
@@ -108,6 +108,6 @@ TEST(Determinism, EveryKernelSetGivesTheSameBits) {
     const double terms[2][9] = {
         {a.boundary, a.body, a.friction, a.damping, a.bond_released, a.contact_released, a.strain, a.bond, a.kinetic},
         {b.boundary, b.body, b.friction, b.damping, b.bond_released, b.contact_released, b.strain, b.bond, b.kinetic}};
-    EXPECT_EQ(std::memcmp(terms[0], terms[1], sizeof(terms[0])), 0) << kernels_name(sets[r]);
+    EXPECT_EQ(std::memcmp(terms[0], terms[1], sizeof(terms[0])), 0) << instruction_set_name(sets[r]);
   }
 }

@@ -4,6 +4,7 @@
 // velocities and spins, a random number of leapfrog steps (positions at step n, velocities at
 // n - 1/2, so x += v dt before each call). eps below is the double machine epsilon.
 #include <gtest/gtest.h>
+#include <numbers>
 #include <rapidcheck.h>
 #include <rapidcheck/gtest.h>
 
@@ -336,7 +337,7 @@ TEST(BondParallel, TensionSceneBreaksAtTheTensileStrength) {
     ++step;
   }
   ASSERT_EQ(res.broke, BreakMode::tensile);
-  const double F_c = 1e8 * bond_pi * sq(lambda * r);  // N
+  const double F_c = 1e8 * std::numbers::pi * sq(lambda * r);  // N
   EXPECT_NEAR(s.Fbn, 19.635, 1e-3 * 19.635);  // the scene's stated value, 0.1% as asked
   EXPECT_NEAR(s.Fbn, F_c, 1e-3 * F_c);        // one step adds 4e-5 of F_c: well inside 0.1%
   EXPECT_NEAR(k.xj.x() - 1e-3, 2.5e-5, 1e-3 * 2.5e-5);
@@ -346,7 +347,7 @@ TEST(BondParallel, TensionSceneBreaksAtTheTensileStrength) {
   EXPECT_NEAR(bond_energy(p, [&] { BondState b = s; b.intact = true; return b; }()), work, 1e-10 * work);
   EXPECT_NEAR(res.released, work_to_mid, 1e-10 * work);
   // 1/2 F^2 / (kn_bar A) with F within 0.1% of F_c: within 0.2%.
-  const double E_c = 0.5 * sq(F_c) / (4e12 * bond_pi * sq(lambda * r));  // J
+  const double E_c = 0.5 * sq(F_c) / (4e12 * std::numbers::pi * sq(lambda * r));  // J
   EXPECT_NEAR(res.released, E_c, 2e-3 * E_c);
 }
 
@@ -407,7 +408,7 @@ double elastic_path_gap(double dt, int mode, double* W_abs) {
   k.vi = k.wi = Vec3::Zero();
   k.xj = (k.Ri + k.Rj) * Vec3(0.6, 0.0, 0.8);
   BondState s = make_bond(k.xi, k.xj, k.Ri, k.Rj, 0.5);
-  const double Om = 2.0 * bond_pi / T;  // rad/s
+  const double Om = 2.0 * std::numbers::pi / T;  // rad/s
   // m/s and rad/s: a drift plus an oscillation of the velocity; a steady spin (mode 0) or a
   // steady plus an oscillating one (mode 1).
   const Vec3 a(0.02, -0.01, 0.03), b(-0.03, 0.04, 0.01);

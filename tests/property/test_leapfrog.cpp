@@ -34,7 +34,7 @@ bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) 
 
 // The inputs of one ball.
 struct Ball {
-  Vec3 v, w, f_book, m_book, f, t, f_body, m_applied;
+  Vec3 v, w, f_damping_last, m_damping_last, f, t, f_body, m_applied;
   double inv_m, inv_I;
 };
 Ball draw_ball() {
@@ -49,7 +49,7 @@ void check_lanes(const std::vector<Ball>& balls, double alpha, double dt, bool r
   std::vector<Vec3> v(W), w(W), fb(W), mb(W), f(W), t(W), F(W), M(W);
   for (int k = 0; k < W; ++k) {
     const Ball& b = balls[std::size_t(k)];
-    v[k] = b.v; w[k] = b.w; fb[k] = b.f_book; mb[k] = b.m_book;
+    v[k] = b.v; w[k] = b.w; fb[k] = b.f_damping_last; mb[k] = b.m_damping_last;
     f[k] = b.f; t[k] = b.t; F[k] = b.f_body; M[k] = b.m_applied;
   }
   auto in = [](const std::vector<Vec3>& u) { V3<L> out; load_vec3s(u.data(), out); return out; };
@@ -60,24 +60,24 @@ void check_lanes(const std::vector<Ball>& balls, double alpha, double dt, bool r
   std::vector<Vec3> v_out(W), w_out(W), fb_out(W), mb_out(W);
   store_vec3s(v_out.data(), lanes.v);
   store_vec3s(w_out.data(), lanes.w);
-  store_vec3s(fb_out.data(), lanes.f_book);
-  store_vec3s(mb_out.data(), lanes.m_book);
-  const Spill<L> terms[6] = {Spill<L>(lanes.damping_t), Spill<L>(lanes.body_t), Spill<L>(lanes.kinetic_t),
-                             Spill<L>(lanes.damping_r), Spill<L>(lanes.body_r), Spill<L>(lanes.kinetic_r)};
+  store_vec3s(fb_out.data(), lanes.f_damping_last);
+  store_vec3s(mb_out.data(), lanes.m_damping_last);
+  const Unpacked<L> terms[6] = {Unpacked<L>(lanes.damping_t), Unpacked<L>(lanes.body_t), Unpacked<L>(lanes.kinetic_t),
+                             Unpacked<L>(lanes.damping_r), Unpacked<L>(lanes.body_r), Unpacked<L>(lanes.kinetic_r)};
   for (int k = 0; k < W; ++k) {
     const Ball& b = balls[std::size_t(k)];
-    FreeBall<double> one{V3<double>(b.v), V3<double>(b.w), V3<double>(b.f_book), V3<double>(b.m_book),
+    FreeBall<double> one{V3<double>(b.v), V3<double>(b.w), V3<double>(b.f_damping_last), V3<double>(b.m_damping_last),
                          0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     integrate_free(one, V3<double>(b.f), V3<double>(b.t), V3<double>(b.f_body), V3<double>(b.m_applied),
                    b.inv_m, b.inv_I, alpha, dt, rotation);
     RC_ASSERT(same_bits(v_out[k], one.v.vec()));
-    RC_ASSERT(same_bits(fb_out[k], one.f_book.vec()));
+    RC_ASSERT(same_bits(fb_out[k], one.f_damping_last.vec()));
     RC_ASSERT(same_bits(terms[0].lane[k], one.damping_t));
     RC_ASSERT(same_bits(terms[1].lane[k], one.body_t));
     RC_ASSERT(same_bits(terms[2].lane[k], one.kinetic_t));
     if (rotation) {
       RC_ASSERT(same_bits(w_out[k], one.w.vec()));
-      RC_ASSERT(same_bits(mb_out[k], one.m_book.vec()));
+      RC_ASSERT(same_bits(mb_out[k], one.m_damping_last.vec()));
       RC_ASSERT(same_bits(terms[3].lane[k], one.damping_r));
       RC_ASSERT(same_bits(terms[4].lane[k], one.body_r));
       RC_ASSERT(same_bits(terms[5].lane[k], one.kinetic_r));
@@ -115,7 +115,7 @@ void check_vec3s() {
   for (int k = 0; k < W + 1; ++k) p[k] = Vec3(10.0 * k + 1.0, 10.0 * k + 2.0, 10.0 * k + 3.0);
   V3<L> lanes;
   load_vec3s(p.data(), lanes);
-  const Spill3<L> s(lanes);
+  const Unpacked3<L> s(lanes);
   for (int k = 0; k < W; ++k) EXPECT_TRUE(same_bits(s[k], p[k])) << "lane " << k;
   store_vec3s(q.data(), lanes);
   for (int k = 0; k < W; ++k) EXPECT_TRUE(same_bits(q[k], p[k])) << "ball " << k;

@@ -3,7 +3,7 @@
 #include <cstdint>
 #include <random>
 
-#include "io/scene_spec.hpp"
+#include "spec/scene_spec.hpp"
 
 namespace crumble::test {
 

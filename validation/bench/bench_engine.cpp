@@ -15,7 +15,7 @@
 //       the core's measured peak for the kernels' instruction sets (no FMA under
 //       -ffp-contract=off): independent two-wide SSE2 and four-wide AVX adds and multiplies,
 //       flops per ns of CPU.
-// Every mode takes --kernels=sse2|avx|avx512 first (before the mode): the instruction set of
+// Every mode takes --instruction-set=sse2|avx|avx512 first (before the mode): the instruction set of
 // the pair and ball kernels (engine.hpp, kernels; default: the fastest the CPU runs), same
 // bits either way.
 // Each repeat continues the same run; the median of the repeats is printed. On a shared
@@ -164,7 +164,7 @@ double peak_flops_per_ns() {
     const double sec = cpu_seconds() - c0;
     best = std::max(best, double(iters) * 12 * L::width / sec * 1e-9);  // 12 W-wide ops per iteration
   }
-  const Spill<L> sum(((a0 + a1) + (a2 + a3)) + ((a4 + a5) + ((m0 + m1) + ((m2 + m3) + (m4 + m5)))));
+  const Unpacked<L> sum(((a0 + a1) + (a2 + a3)) + ((a4 + a5) + ((m0 + m1) + ((m2 + m3) + (m4 + m5)))));
   std::printf("(checksum %.3f)\n", sum.lane[0]);
   return best;
 }
@@ -185,17 +185,17 @@ void time_and_report(Simulation& sim, int steps, int repeats, int frames_every, 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc > 1 && std::string(argv[1]).rfind("--kernels=", 0) == 0) {
-    const std::string k = argv[1] + 10;
+  if (argc > 1 && std::string(argv[1]).rfind("--instruction-set=", 0) == 0) {
+    const std::string k = argv[1] + 18;  // after "--instruction-set="
     if (k != "sse2" && k != "avx" && k != "avx512") {
-      std::fprintf(stderr, "bench_engine: --kernels=%s (allowed: sse2, avx, avx512)\n", k.c_str());
+      std::fprintf(stderr, "bench_engine: --instruction-set=%s (allowed: sse2, avx, avx512)\n", k.c_str());
       return 2;
     }
-    set_kernels(k == "avx512" ? Kernels::avx512 : k == "avx" ? Kernels::avx : Kernels::sse2);
+    set_instruction_set(k == "avx512" ? InstructionSet::avx512 : k == "avx" ? InstructionSet::avx : InstructionSet::sse2);
     --argc;
     ++argv;
   }
-  std::printf("kernels: %s\n", kernels_name(kernels()));
+  std::printf("kernels: %s\n", instruction_set_name(instruction_set()));
   const std::string mode = argc > 1 ? argv[1] : "pack";
   if (mode == "scene" && argc > 2) {
     const int steps = arg_int(argc, argv, 3, 400), repeats = arg_int(argc, argv, 4, 3);
@@ -225,7 +225,7 @@ int main(int argc, char** argv) {
     std::printf("peak: %.2f flops per ns of CPU (two-wide SSE2 adds and multiplies)\n", peak_sse2());
     if (cpu_has_avx()) std::printf("peak: %.2f flops per ns of CPU (four-wide AVX adds and multiplies)\n", peak_avx());
   } else {
-    std::fprintf(stderr, "usage: bench_engine [--kernels=sse2|avx|avx512] MODE ...\n"
+    std::fprintf(stderr, "usage: bench_engine [--instruction-set=sse2|avx|avx512] MODE ...\n"
                          "       bench_engine scene FILE [steps] [repeats] [frames_every]\n"
                          "       bench_engine pack [n] [steps] [repeats] [press] [frames_every]\n"
                          "       bench_engine scaling [steps] [repeats]\n"
