@@ -4,3 +4,9 @@
 add_test(NAME figures
          COMMAND ${PROJECT_SOURCE_DIR}/tests/viz/test_figures.sh ${PROJECT_SOURCE_DIR}
                  ${CMAKE_BINARY_DIR}/viz-test)
+
+# viz/paraview/open_run.py (a run in ParaView) is checked by tests/viz/test_paraview.sh (with
+# tests/viz/check_paraview.py, tests/viz/data/fragments_scene.toml, fragments_balls.csv,
+# fragments_bonds.csv and make_contacts.py) outside ctest: on Debian 12 ParaView cannot be
+# installed beside libvtk9-dev, which this build needs, so CI runs it last, as
+#   tools/with-paraview.sh tests/viz/test_paraview.sh "$(pwd)" build/bin/crumble build/paraview-test

@@ -23,10 +23,12 @@ if [ "$(id -u)" != 0 ]; then
   exit 2
 fi
 
-# APT_GET lets a dry run replace apt-get (APT_GET="apt-get -s" prints what would happen).
-APT_GET=${APT_GET:-apt-get}
+# WITH_PARAVIEW_DRY_RUN=1: apt-get only simulates (-s) and prints what it would install and
+# remove; CMD still runs (without ParaView, unless it was there already).
+SIMULATE=""
+[ "${WITH_PARAVIEW_DRY_RUN:-0}" = 1 ] && SIMULATE=-s
 apt_install() {
-  DEBIAN_FRONTEND=noninteractive $APT_GET install -y -qq --no-install-recommends "$@"
+  DEBIAN_FRONTEND=noninteractive apt-get $SIMULATE install -y -qq --no-install-recommends "$@"
 }
 
 status=1
@@ -44,7 +46,9 @@ trap restore EXIT
 trap 'status=130; exit' INT  # exit runs the EXIT trap
 trap 'status=143; exit' TERM
 
-$APT_GET update -qq || echo "with-paraview: apt-get update failed; trying the current lists" >&2
+if [ -z "$SIMULATE" ]; then
+  apt-get update -qq || echo "with-paraview: apt-get update failed; trying the current lists" >&2
+fi
 echo "with-paraview: installing paraview python3-paraview (removes libvtk9-dev python3-vtk9)" >&2
 if ! apt_install paraview python3-paraview; then
   echo "with-paraview: cannot install paraview python3-paraview (see apt-get's message above)" >&2

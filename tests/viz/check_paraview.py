@@ -37,9 +37,9 @@ MIN_SATURATION = 0.35  # below: grey walls, white background, black bond lines
 MIN_VALUE = 0.2  # below: the dark rim of the shaded spheres, where the hue is unreliable
 # (b) The coloured share of a fragment's expected disc area lies in [DISC_MIN, DISC_MAX]: the
 # sphere shading darkens the rim below MIN_VALUE (on about 30% of the disc for the dark blue
-# #00538A) and the bond lines cover a little; antialiasing adds at most a one-pixel ring. A point
-# rendering (a few pixels per ball) gives < 0.01 and balls drawn at twice their radius about 3
-# (the discs overlap more), so both fail.
+# #00538A) and the bond lines cover a little; antialiasing adds at most a one-pixel ring. A
+# Points rendering (a few pixels per ball) gives about 0.05 and balls drawn at twice their
+# radius about 2 (4 times the area, less where the larger discs overlap), so both fail.
 DISC_MIN, DISC_MAX = 0.5, 1.15
 ABSENT_MAX = 0.01  # (c) share of a removed fragment's disc area still in its colour
 

@@ -185,7 +185,13 @@ def read_polydata(path):
     reader.SetFileName(path)
     reader.Update()
     if failed:
-        raise RunError(f"{path}: cannot read this VTK PolyData file")
+        # Measured on Debian 12: ParaView 5.11 with libexpat1 2.5.0-1+deb12u5 fails on VTK XML
+        # files with appended data (crumble's encoding) beyond a few kB; with deb12u1 it reads
+        # them. Name that cause, as the reader's own message points at the file.
+        raise RunError(f"{path}: ParaView cannot read this VTK PolyData file; if the file is "
+                       "complete, check `dpkg -l libexpat1`: ParaView 5.11 fails on appended "
+                       "data with Debian 12's libexpat1 2.5.0-1+deb12u5 (it works with "
+                       "2.5.0-1+deb12u1)")
     return reader.GetOutput()
 
 

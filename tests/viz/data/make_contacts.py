@@ -64,7 +64,9 @@ def main(run):
         writer = vtkXMLPolyDataWriter()
         writer.SetFileName(os.path.join(run, name))
         writer.SetInputData(contacts_of(reader.GetOutput()))
-        writer.SetDataModeToAscii()  # a few contacts: small, and readable by eye
+        # ASCII, not VTK's default appended data: Debian 12's ParaView 5.11 with libexpat1
+        # 2.5.0-1+deb12u5 cannot read appended-data files beyond a few kB (it can with deb12u1)
+        writer.SetDataModeToAscii()
         if writer.Write() != 1:
             sys.exit(f"make_contacts: cannot write {name}")
         entries.append(f'    <DataSet timestep="{d.get("timestep")}" part="0" file="{name}"/>')
