@@ -8,8 +8,9 @@
 # package), so installing ParaView removes python3-vtk9 and libvtk9-dev (the runtime libvtk9.1
 # stays, so built crumble binaries keep running). This script installs paraview and
 # python3-paraview (no recommends), runs CMD, and whatever the outcome (also on Ctrl-C or a
-# failed install) reinstalls libvtk9-dev and python3-vtk9, which removes ParaView again: the
-# machine is left as tools/install-deps.sh and the README's build commands expect.
+# failed install) reinstalls libvtk9-dev and python3-vtk9, which removes python3-paraview, and
+# in the same apt-get call removes paraview unless it was installed before: the machine is left
+# as tools/install-deps.sh and the README's build commands expect.
 # Exit status: CMD's; 1 when ParaView cannot be installed; if CMD passed but the packages cannot
 # be put back, 1, as the next build would fail.
 set -u
@@ -31,11 +32,16 @@ apt_install() {
   DEBIAN_FRONTEND=noninteractive apt-get $SIMULATE install -y -qq --no-install-recommends "$@"
 }
 
+# "paraview-" in an install list removes the package in the same transaction
+remove_paraview="paraview-"
+dpkg-query -W -f='${Status}' paraview 2> /dev/null | grep -q "install ok installed" &&
+  remove_paraview=""
+
 status=1
 restore() {
   trap - EXIT INT TERM
   echo "with-paraview: putting back libvtk9-dev python3-vtk9 (removes ParaView)" >&2
-  if ! apt_install libvtk9-dev python3-vtk9; then
+  if ! apt_install libvtk9-dev python3-vtk9 $remove_paraview; then
     echo "with-paraview: FAILED to reinstall libvtk9-dev python3-vtk9; run" \
       "'apt-get install libvtk9-dev python3-vtk9' before the next build" >&2
     [ "$status" -eq 0 ] && status=1
