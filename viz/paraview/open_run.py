@@ -15,11 +15,11 @@ What is shown, at the last frame:
             is proportional to the normal force; loaded hidden, shown with --contacts.
 --only-broken keeps the balls whose fragment has fewer balls than their agglomerate, --cut A
 removes the balls whose centre lies above the mid plane of the specimen along A; bonds go with
-their balls. The camera is crumble-render's. The script saves the ParaView state RUN/crumble.pvsm
+their balls, the contact network is drawn whole. The camera is crumble-render's. The script saves the ParaView state RUN/crumble.pvsm
 (File > Load State reopens it); --screenshot renders the view off-screen to FILE.png.
 
-The `paraview` GUI runs a --script without arguments (sys.argv is ['']), hence the environment
-variables. Errors name the folder, file or option and exit with status 2 (usage) or 1 (run data);
+The `paraview` GUI runs a --script without arguments (sys.argv is ['']) and without __file__,
+hence the environment variables, and one self-contained file (no module beside it to import). Errors name the folder, file or option and exit with status 2 (usage) or 1 (run data);
 inside the GUI they are raised as an exception shown in the Output Messages window.
 """
 import math
@@ -48,7 +48,7 @@ MASK64 = (1 << 64) - 1
 SELECT_BALLS = """
 import numpy as np
 from vtkmodules.util.numpy_support import numpy_to_vtk, numpy_to_vtkIdTypeArray, vtk_to_numpy
-from vtkmodules.vtkCommonCore import vtkIdTypeArray, vtkPoints
+from vtkmodules.vtkCommonCore import vtkPoints
 from vtkmodules.vtkCommonDataModel import vtkCellArray
 
 src = self.GetPolyDataInput()
@@ -114,6 +114,10 @@ class UsageError(Exception):
     """Bad option: exit status 2."""
 
 
+class HelpRequested(Exception):
+    """-h / --help: the usage, exit status 0."""
+
+
 def label_colour(label):
     """crumble-render's colour of a fragment label: the splitmix64 finaliser of the label (taken
     as unsigned 32-bit, as the C++ casts it) modulo 20 onto Kelly's colours, as RGB in [0, 1]."""
@@ -128,7 +132,7 @@ def label_colour(label):
 def parse_options(args):
     """The options as a dict; raises UsageError naming the bad option."""
     opts = {"run": None, "only_broken": False, "cut": None, "contacts": False,
-            "screenshot": None, "size": (800, 600)}
+            "screenshot": None, "size": None}
     it = iter(args)
     for a in it:
         key, eq, value = a.partition("=")
@@ -155,7 +159,7 @@ def parse_options(args):
                 raise UsageError(f"--size must be WxH with 16 <= W, H <= 16384, got '{value}'")
             opts["size"] = (int(w), int(h))
         elif a in ("-h", "--help"):
-            raise UsageError(__doc__.strip())
+            raise HelpRequested(__doc__.strip())
         elif a.startswith("-"):
             raise UsageError(f"unknown option '{a}'; allowed: --only-broken, --cut x|y|z, "
                              "--contacts, --screenshot FILE.png, --size WxH")
@@ -163,6 +167,9 @@ def parse_options(args):
             opts["run"] = a
         else:
             raise UsageError(f"a second run folder '{a}': give one folder")
+    if opts["size"] is not None and opts["screenshot"] is None:
+        raise UsageError("--size sets the size of the --screenshot picture: give --screenshot too")
+    opts["size"] = opts["size"] or (800, 600)  # crumble-render's default
     if opts["run"] is None:
         opts["run"] = os.environ.get("CRUMBLE_RUN") or os.getcwd()
     return opts
@@ -395,11 +402,14 @@ def open_run(opts):
 
     state = os.path.join(files["run"], "crumble.pvsm")
     try:
+        # removed first, so that a file found afterwards is this state, not an older one
+        if os.path.exists(state):
+            os.remove(state)
         pv.SaveState(state)
-    except Exception as e:  # ParaView raises plain RuntimeError/OSError kinds here
-        raise RunError(f"{state}: cannot write the state file ({e})") from e
+    except OSError as e:
+        raise RunError(f"{state}: cannot write the state file ({e.strerror})") from e
     if not os.path.isfile(state):
-        raise RunError(f"{state}: cannot write the state file (is the folder writable?)")
+        raise RunError(f"{state}: the state file was not written (is the folder writable?)")
     print(f"open_run: {files['run']}: time {scene.AnimationTime:.6g} s, "
           f"{len(labels)} fragments; state {state}")
 
@@ -424,6 +434,8 @@ def main():
     args = shlex.split(os.environ.get("CRUMBLE_RUN_OPTIONS", "")) if in_gui else sys.argv[1:]
     try:
         open_run(parse_options(args))
+    except HelpRequested as e:
+        print(e)
     except (UsageError, RunError) as e:
         if in_gui:
             raise RuntimeError(f"open_run: {e}") from None
