@@ -181,7 +181,7 @@ def check_colours_and_discs(img, masks, name):
            "(%d px)" % (*rgb, area))
 
 
-def check_selection(name, frame, masks, removed):
+def check_selection(name, masks, removed):
     """(c): the fragments in `removed` are not drawn, the others are, in the picture NAME."""
     img = read_png(os.path.join(WORK, name + ".png"))
     for label, rgb in EXPECTED_COLOUR.items():
@@ -214,7 +214,7 @@ def check_broken_bonds_hidden(img, frame, cam):
     ok("(c) broken bonds", f"the {len(broken)} broken bonds are not drawn")
 
 
-def check_contacts(masks):
+def check_contacts():
     green = (0x1A, 0xCC, 0x1A)  # open_run.py's sliding-contact colour (0.1, 0.8, 0.1)
     shown = int(shows(read_png(os.path.join(WORK, "contacts.png")), green).sum())
     hidden = int(shows(read_png(os.path.join(WORK, "contacts_hidden.png")), green).sum())
@@ -276,9 +276,9 @@ def main():
     check_broken_bonds_hidden(img, frame, cam)
     # --only-broken: fragment 0 is its whole agglomerate 0; fragments 1 and 7 are the two
     # halves of agglomerate 1. --cut x: agglomerate 1 lies above the mid plane x = 0.
-    check_selection("only_broken", frame, masks, {0})
-    check_selection("cut_x", frame, masks, {1, 7})
-    check_contacts(masks)
+    check_selection("only_broken", masks, {0})
+    check_selection("cut_x", masks, {1, 7})
+    check_contacts()
     check_state(frame)
     print("check_paraview: all checks passed")
 
