@@ -2,6 +2,13 @@
 add_library(crumble_engine STATIC
   src/neighbors/neighbor_grid.cpp
   src/engine/engine.cpp
+  src/engine/verlet_list.cpp
+  src/engine/forces.cpp
+  src/engine/instruction_set.cpp
+  src/engine/integrate.cpp
+  src/engine/divergence_checks.cpp
+  src/engine/time_step.cpp
+  src/engine/state_hash.cpp
   src/engine/scene_build.cpp
   src/protocol/measure.cpp
   src/protocol/stages.cpp

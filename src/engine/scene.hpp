@@ -48,6 +48,9 @@ struct Wall {
   int contacts = 0;                // number of balls touching it at this step
 };
 
+// Distance from a ball's surface to a wall plane (negative: overlap), m.
+inline double wall_gap(const Wall& W, const Vec3& x, double r) { return (x - W.point).dot(W.normal) - r; }
+
 struct Scene {
   // Balls. v and w live at half steps (n-1/2 before the update), x at integer steps.
   std::vector<Vec3> x, v, w;

@@ -16,7 +16,7 @@
 // a time, 36-54 two at a time, 17-18 four at a time in one AVX register (four lanes in two
 // SSE2 registers took 70: spills). Of the two-lane 54, carrying Fbs and Mbs onto the new plane
 // takes 13 and the mid-step normal 6 (measured by leaving each out). In the engine the moves
-// between the bonds, the balls and the lanes cost about as much again (bond_pass, engine.cpp).
+// between the bonds, the balls and the lanes cost about as much again (bond_pass, src/engine/forces.cpp).
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -282,7 +282,7 @@ inline BondResult bond_outcome(const BondParams& p, BondState& s, const BondLane
 }
 
 // One step of one bond: the pure function the tests call; the engine runs the same kernel
-// two bonds at a time (engine.cpp, bond_pass), bit-identical.
+// two bonds at a time (src/engine/forces.cpp, bond_pass), bit-identical.
 inline BondResult bond_parallel_step(const BondParams& p, BondState& s, const PairKinematics& k,
                                      double dt) {
   if (!s.intact)

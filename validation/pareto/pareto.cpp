@@ -36,7 +36,7 @@ struct Variant {
   std::int64_t history_every = 500;
   double axial_strain = 0.05;
   // Keep the time step of the default skin: the critical step counts candidate pairs as
-  // contacts (engine.cpp), so a different skin alone would change dt, and with it the
+  // contacts (src/engine/time_step.cpp), so a different skin alone would change dt, and with it the
   // trajectory; with dt held the skin can only change which non-touching pairs are looked at.
   bool default_dt = false;
   // Displace ball 0 by this fraction of its radius along x: a rounding-sized cause whose

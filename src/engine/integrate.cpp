@@ -1,0 +1,219 @@
+// The second half of a step: every ball's leapfrog update with local damping and its energy
+// terms (MODEL (2)-(4), (49)-(53)), the walls' motion and work, and the checks that stop a
+// diverging run (MODEL section 8).
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "core/lanes_avx.hpp"
+#include "engine/divergence_checks.hpp"
+#include "engine/engine.hpp"
+#include "physics/leapfrog.hpp"
+
+namespace crumble {
+
+using divergence::check_contacts;
+using divergence::deepest_overlap;
+using divergence::diverged;
+using divergence::first_non_finite;
+using divergence::kLowerDt;
+using divergence::num;
+
+bool can_spin(const Scene& s) {
+  // Ball-ball friction: the stage's values (pair_params), else min(mu_i, mu_j) > 0 for a pair.
+  const auto rough = std::count_if(s.mu.begin(), s.mu.end(), [](double m) { return m > 0.0; });
+  const bool pair_friction = s.stage_friction >= 0.0
+                                 ? s.stage_friction > 0.0 || s.stage_intra_friction > 0.0
+                                 : rough >= 2;
+  bool wall_friction = false;
+  for (const Wall& W : s.walls) wall_friction = wall_friction || (rough > 0 && W.mu > 0.0);
+  if (pair_friction || wall_friction) return true;
+  for (const Bond& b : s.bonds)
+    if (b.state.intact) return true;
+  for (std::size_t a = 0; a < s.size(); ++a)
+    if (!s.m_applied[a].isZero(0.0) || !s.w[a].isZero(0.0)) return true;
+  return false;
+}
+
+namespace {
+
+// The balls' sums of one step (advance), J: kinetic energy, boundary, damping and body work.
+struct BallSums {
+  double kinetic, boundary, damping, body;
+};
+
+// One ball of advance, alone: a free ball through integrate_free, a held one (kFix bits) with
+// its given velocity, the agent holding it doing the work the pair forces do not get back
+// (MODEL (51)). Its terms join the sums in the order translation, rotation.
+void integrate_one(Scene& s, std::size_t a, BallSums& sum, bool book, bool rotation, bool weightless) {
+  const double dt = s.dt;
+  const Vec3 weight = weightless ? Vec3::Zero() : Vec3(s.gravity / s.inv_m[a] / s.density_scaling);
+  FreeBall<double> b{V3<double>(s.v[a]), V3<double>(s.w[a]), V3<double>(s.f_damping_last[a]),
+                     V3<double>(s.m_damping_last[a]), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  integrate_free(b, V3<double>(s.f[a]), V3<double>(s.t[a]), V3<double>(s.f_applied[a] + weight),
+                 V3<double>(s.m_applied[a]), s.inv_m[a], s.inv_I[a], s.damping, dt, rotation);
+  // One degree of freedom: u its velocity (spin), booked its f_damping_last (m_damping_last), load the pair
+  // and wall force (moment), inv its inverse inertia; the rest from integrate_free.
+  auto finish = [&](bool held, Vec3& u, Vec3& booked, const Vec3& load, double inv, const V3<double>& u_new,
+                    const V3<double>& booked_new, double damping, double body, double kinetic) {
+    if (held) {
+      sum.boundary -= 0.5 * (booked + load).dot(dt * u);
+      booked = load;
+      sum.kinetic += 0.5 * u.squaredNorm() / inv;
+      return;
+    }
+    if (book) {
+      sum.damping -= damping;
+      booked = booked_new.vec();
+    }
+    sum.body += body;
+    sum.kinetic += kinetic;
+    u = u_new.vec();
+  };
+  finish(s.fixed[a] & kFixTranslation, s.v[a], s.f_damping_last[a], s.f[a], s.inv_m[a], b.v, b.f_damping_last,
+         b.damping_t, b.body_t, b.kinetic_t);
+  if (rotation)
+    finish(s.fixed[a] & kFixRotation, s.w[a], s.m_damping_last[a], s.t[a], s.inv_I[a], b.w, b.m_damping_last,
+           b.damping_r, b.body_r, b.kinetic_r);
+  s.x[a] += dt * s.v[a];
+}
+
+// Every ball of advance: W consecutive free balls at a time on lanes, a held ball (or the last
+// few) alone; the terms join the sums ball by ball in ball order, so every sum is that of a
+// one-at-a-time loop, bit for bit. Returns the first ball that moved more than its radius
+// (the caller stops the run; the balls after it in its group of W have moved too), else N.
+template <class L>
+std::size_t integrate_balls(Scene& s, BallSums& sum, bool book, bool rotation, bool weightless) {
+  constexpr int W = L::width;
+  const std::size_t N = s.size();
+  const double dt = s.dt;
+  for (std::size_t a0 = 0; a0 < N;) {
+    bool free = a0 + W <= N;
+    for (int k = 0; free && k < W; ++k) free = s.fixed[a0 + std::size_t(k)] == 0;
+    if (!free) {
+      integrate_one(s, a0, sum, book, rotation, weightless);
+      if (moved_too_far(s.v[a0], dt, s.r[a0])) return a0;
+      ++a0;
+      continue;
+    }
+    auto of3 = [&](const std::vector<Vec3>& u) {
+      V3<L> out;
+      load_vec3s(u.data() + a0, out);
+      return out;
+    };
+    auto of = [&](const std::vector<double>& u) { return gather<L>([&](int k) { return u[a0 + std::size_t(k)]; }); };
+    const L inv_m = of(s.inv_m);
+    V3<L> f_body = of3(s.f_applied);
+    if (!weightless) {
+      const V3<L> g(L(s.gravity.x()), L(s.gravity.y()), L(s.gravity.z()));
+      f_body = f_body + (g / inv_m) / L(s.density_scaling);
+    } else {  // + 0 as in integrate_one: a -0 component becomes +0, the same bits
+      f_body = f_body + V3<L>(L(0.0), L(0.0), L(0.0));
+    }
+    FreeBall<L> b{of3(s.v), of3(s.w), of3(s.f_damping_last), of3(s.m_damping_last), L(0.0), L(0.0), L(0.0), L(0.0), L(0.0), L(0.0)};
+    integrate_free(b, of3(s.f), of3(s.t), f_body, of3(s.m_applied), inv_m, of(s.inv_I), s.damping, dt, rotation);
+    store_vec3s(s.x.data() + a0, of3(s.x) + L(dt) * b.v);
+    store_vec3s(s.v.data() + a0, b.v);
+    if (book) store_vec3s(s.f_damping_last.data() + a0, b.f_damping_last);
+    if (rotation) {
+      store_vec3s(s.w.data() + a0, b.w);
+      if (book) store_vec3s(s.m_damping_last.data() + a0, b.m_damping_last);
+    }
+    const Unpacked<L> damping_t(b.damping_t), body_t(b.body_t), kinetic_t(b.kinetic_t);
+    const Unpacked<L> damping_r(b.damping_r), body_r(b.body_r), kinetic_r(b.kinetic_r);
+    for (int k = 0; k < W; ++k) {
+      if (book) sum.damping -= damping_t.lane[k];
+      sum.body += body_t.lane[k];
+      sum.kinetic += kinetic_t.lane[k];
+      if (rotation) {
+        if (book) sum.damping -= damping_r.lane[k];
+        sum.body += body_r.lane[k];
+        sum.kinetic += kinetic_r.lane[k];
+      }
+    }
+    for (int k = 0; k < W; ++k)
+      if (moved_too_far(s.v[a0 + std::size_t(k)], dt, s.r[a0 + std::size_t(k)])) return a0 + std::size_t(k);
+    a0 += W;
+  }
+  return N;
+}
+
+[[gnu::flatten]] std::size_t integrate_balls2(Scene& s, BallSums& sum, bool book, bool rotation, bool weightless) {
+  return integrate_balls<Lane2>(s, sum, book, rotation, weightless);
+}
+[[CRUMBLE_AVX, gnu::flatten]] std::size_t integrate_balls4(Scene& s, BallSums& sum, bool book, bool rotation,
+                                                          bool weightless) {
+  return integrate_balls<Lane4>(s, sum, book, rotation, weightless);
+}
+[[CRUMBLE_AVX512, gnu::flatten]] std::size_t integrate_balls4x(Scene& s, BallSums& sum, bool book, bool rotation,
+                                                              bool weightless) {
+  return integrate_balls<Lane4>(s, sum, book, rotation, weightless);
+}
+
+}  // namespace
+
+void advance(Simulation& sim) {
+  Scene& s = sim.scene;
+  EnergyLedger& E = sim.ledger;
+  const double dt = s.dt;
+  const std::size_t N = s.size();
+  // A stage starts (or the run): decide what this stage needs.
+  if (sim.restart_ledger) {
+    sim.rotation = !sim.allow_skips || can_spin(s);
+    sim.overlap_limit = overlap_limit(deepest_overlap(s));
+  }
+  check_contacts(s, sim.overlap_limit, s.step % kOverlapStride == 0);
+  // Without gravity the weight is exactly +0 (0 / m): the six divisions per ball are skipped.
+  const bool weightless = std::memcmp(s.gravity.data(), Vec3::Zero().eval().data(), sizeof(Vec3)) == 0;
+  BallSums sum{0.0, E.boundary, E.damping, E.body};
+  const std::size_t far =
+      instruction_set() == InstructionSet::avx512 ? integrate_balls4x(s, sum, E.on, sim.rotation, weightless)
+      : instruction_set() == InstructionSet::avx  ? integrate_balls4(s, sum, E.on, sim.rotation, weightless)
+                                        : integrate_balls2(s, sum, E.on, sim.rotation, weightless);
+  const double kinetic = sum.kinetic;
+  E.boundary = sum.boundary;
+  E.damping = sum.damping;
+  E.body = sum.body;
+  // A ball that moves more than its radius in one step has left the regime the contact
+  // detection and the time step assume: the run is unstable (or the scene is wrong).
+  if (far < N) {
+    if (!finite(s.v[far]) || !finite(s.w[far]))
+      diverged(s, DivergenceCause::non_finite, Index(far), "has a non-finite velocity", kLowerDt);
+    diverged(s, DivergenceCause::moved_too_far, Index(far),
+             "moved " + num(dt * s.v[far].norm() / s.r[far]) + " of its radius in one step", kLowerDt);
+  }
+  for (Wall& W : s.walls) {
+    E.boundary += 0.5 * (W.force_prev + W.force).dot(dt * W.velocity_prev);
+    W.point += dt * W.velocity;
+    W.force_prev = W.force;
+    W.velocity_prev = W.velocity;
+    if (!finite(W.point))
+      diverged(s, DivergenceCause::non_finite, -1, "wall '" + W.name + "' moved to a non-finite position",
+               "check the stage's servo settings (servo_gain, servo_max_speed) and the wall stiffnesses");
+  }
+  E.kinetic = kinetic;
+  if (!std::isfinite(kinetic)) {
+    const Index a = first_non_finite(s);
+    diverged(s, DivergenceCause::non_finite, a,
+             a >= 0 ? "has a non-finite state" : "the kinetic energy became non-finite", kLowerDt);
+  }
+  if (sim.restart_ledger) {
+    refresh_stored_energy(sim);
+    E.restart();
+    sim.restart_ledger = false;
+  }
+  if (energy_grew(E)) {
+    Index fastest = 0;  // the ball holding the most kinetic energy
+    for (std::size_t a = 1; a < N; ++a)
+      if (s.v[a].squaredNorm() / s.inv_m[a] > s.v[fastest].squaredNorm() / s.inv_m[fastest]) fastest = Index(a);
+    diverged(s, DivergenceCause::energy_growth, fastest,
+             "is the fastest while the kinetic energy, |" + num(E.kinetic) + "| J, exceeds " +
+                 num(kEnergyMargin) + " times the energy put in since the stage began (" +
+                 num(energy_input(E)) + " J)",
+             kLowerDt);
+  }
+  ++s.step;
+  s.time += dt;
+}
+
+}  // namespace crumble

@@ -1,0 +1,88 @@
+// The Verlet lists: candidate ball-ball and ball-wall pairs within the skin, rebuilt when some
+// ball or wall has moved far enough that a pair outside the lists could touch (MODEL section 1),
+// and the contact law each new pair gets from the two balls and the stage (MODEL section 2).
+#include <algorithm>
+#include <cmath>
+#include <utility>
+#include <vector>
+
+#include "engine/engine.hpp"
+
+namespace crumble {
+
+LinearContactParams pair_params(const Scene& s, Index i, Index j) {
+  double mu = std::min(s.mu[i], s.mu[j]);
+  if (s.stage_friction >= 0.0) {
+    const bool same = s.agglomerate[i] >= 0 && s.agglomerate[i] == s.agglomerate[j];
+    mu = (same && s.stage_intra_friction >= 0.0) ? s.stage_intra_friction : s.stage_friction;
+  }
+  return {in_series(s.kn[i], s.kn[j]), in_series(s.ks[i], s.ks[j]), mu};
+}
+
+void refresh_pair_friction(Scene& s) {
+  for (Pair& p : s.pairs) p.law.mu = pair_params(s, p.i, p.j).mu;
+}
+
+namespace {
+
+Pair new_pair(const Scene& s, Index i, Index j) {
+  const LinearContactParams c = pair_params(s, i, j);
+  const bool same = s.agglomerate[i] >= 0 && s.agglomerate[i] == s.agglomerate[j];
+  return Pair{i, j, c, same, ContactState{}};
+}
+
+WallPair new_wall_pair(const Scene& s, Index ball, int wall) {
+  const Wall& W = s.walls[std::size_t(wall)];
+  return WallPair{ball, wall, in_series(s.kn[ball], W.kn), in_series(s.ks[ball], W.ks),
+                  std::min(s.mu[ball], W.mu), ContactState{}};
+}
+
+}  // namespace
+
+void update_neighbors(Simulation& sim, bool force) {
+  Scene& s = sim.scene;
+  VerletState& V = sim.verlet;
+  const std::size_t N = s.size();
+  if (!force && V.x_ref.size() == N && V.wall_ref.size() == s.walls.size()) {
+    double ball2 = 0.0, wall2 = 0.0;
+    for (std::size_t a = 0; a < N; ++a) ball2 = std::max(ball2, (s.x[a] - V.x_ref[a]).squaredNorm());
+    for (std::size_t k = 0; k < s.walls.size(); ++k)
+      wall2 = std::max(wall2, (s.walls[k].point - V.wall_ref[k]).squaredNorm());
+    // Two balls closing by at most 2 d_ball, a ball and a wall by d_ball + d_wall: while these
+    // stay below the skin no pair outside the list can touch.
+    const double db = std::sqrt(ball2), dw = std::sqrt(wall2);
+    if (2.0 * db < V.skin && db + dw < V.skin) return;
+  }
+  ++V.rebuilds;
+  V.grid.find_pairs(s.x, s.r, V.skin, V.scratch);
+  // Merge: both lists are sorted by (i, j); surviving pairs keep their springs.
+  std::vector<Pair> merged;
+  merged.reserve(V.scratch.size());
+  std::size_t o = 0;
+  for (const auto& [i, j] : V.scratch) {
+    while (o < s.pairs.size() && std::make_pair(s.pairs[o].i, s.pairs[o].j) < std::make_pair(i, j)) ++o;
+    if (o < s.pairs.size() && s.pairs[o].i == i && s.pairs[o].j == j) merged.push_back(s.pairs[o]);
+    else merged.push_back(new_pair(s, i, j));
+  }
+  s.pairs.swap(merged);
+
+  std::vector<WallPair> wall_merged;
+  std::size_t ow = 0;
+  for (int k = 0; k < int(s.walls.size()); ++k)
+    for (std::size_t a = 0; a < N; ++a) {
+      if (wall_gap(s.walls[std::size_t(k)], s.x[a], s.r[a]) >= V.skin) continue;
+      const auto key = std::make_pair(k, Index(a));
+      while (ow < s.wall_pairs.size() &&
+             std::make_pair(s.wall_pairs[ow].wall, s.wall_pairs[ow].ball) < key) ++ow;
+      if (ow < s.wall_pairs.size() && s.wall_pairs[ow].wall == k && s.wall_pairs[ow].ball == Index(a))
+        wall_merged.push_back(s.wall_pairs[ow]);
+      else
+        wall_merged.push_back(new_wall_pair(s, Index(a), k));
+    }
+  s.wall_pairs.swap(wall_merged);
+  V.x_ref = s.x;
+  V.wall_ref.resize(s.walls.size());
+  for (std::size_t k = 0; k < s.walls.size(); ++k) V.wall_ref[k] = s.walls[k].point;
+}
+
+}  // namespace crumble
