@@ -184,8 +184,10 @@ struct Picture {
   std::string camera;  // "camera position ... view_angle ..."
 };
 
-// Draws the balls of `f` that the options select, with the camera framing `view`.
-Picture draw(const FrameRead& f, const Options& o, const Bounds& view) {
+// Draws the balls of `f` that the options select, with the camera framing `view`, in `window`
+// (one window, so one X connection, for all the pictures of a movie: an X server that resets
+// between two connections refuses the second).
+Picture draw(const FrameRead& f, const Options& o, const Bounds& view, vtkRenderWindow* window) {
   const std::vector<RGB> colour = ball_colours(f, o.colour);
   const std::vector<bool> keep = selection(f, o, sphere_bounds(f));
   vtkNew<vtkPoints> points;
@@ -237,9 +239,6 @@ Picture draw(const FrameRead& f, const Options& o, const Bounds& view) {
   camera->OrthogonalizeViewUp();
   renderer->ResetCamera(const_cast<double*>(view.data()));
 
-  vtkNew<vtkRenderWindow> window;
-  window->SetOffScreenRendering(1);
-  window->SetSize(o.width, o.height);
   window->AddRenderer(renderer);
   window->Render();
   vtkNew<vtkWindowToImageFilter> grab;
@@ -268,7 +267,15 @@ Picture draw(const FrameRead& f, const Options& o, const Bounds& view) {
                 "%.17g view_angle %.17g",
                 p[0], p[1], p[2], fp[0], fp[1], fp[2], up[0], up[1], up[2], camera->GetViewAngle());
   out.camera = text;
+  window->RemoveRenderer(renderer);
   return out;
+}
+
+vtkNew<vtkRenderWindow> offscreen_window(const Options& o) {
+  vtkNew<vtkRenderWindow> window;
+  window->SetOffScreenRendering(1);
+  window->SetSize(o.width, o.height);
+  return window;
 }
 
 void write_file(const std::string& path, const std::string& bytes) {
@@ -280,7 +287,7 @@ void write_file(const std::string& path, const std::string& bytes) {
 
 int render_one(const Options& o) {
   const FrameRead f = crumble::read_frame_vtp(o.frame);
-  const Picture pic = draw(f, o, sphere_bounds(f));
+  const Picture pic = draw(f, o, sphere_bounds(f), offscreen_window(o));
   write_file(o.png, pic.png);
   std::printf("crumble-render: wrote %s (%dx%d, %d of %zu balls)\n%s\n", o.png.c_str(), o.width,
               o.height, pic.drawn, f.x.size(), pic.camera.c_str());
@@ -305,9 +312,10 @@ int render_movie(const Options& o) {
     view[2 * a + 1] = std::max(view[2 * a + 1], last[2 * a + 1]);
   }
   crumble::ApngWriter movie(o.png, int(frames.size()), o.fps);
+  const vtkNew<vtkRenderWindow> window = offscreen_window(o);
   for (std::size_t k = 0; k < frames.size(); ++k) {
     const FrameRead f = crumble::read_frame_vtp(frames[k].second);
-    const Picture pic = draw(f, o, view);
+    const Picture pic = draw(f, o, view, window);
     const fs::path picture = dir / fs::path(frames[k].second).filename().replace_extension(".png");
     write_file(picture.string(), pic.png);
     movie.add(pic.png);

@@ -115,8 +115,8 @@ class FirstMessage : public vtkCommand {
   std::string text;
 };
 
-// Appended raw binary, zlib, 64-bit headers (the header's "Encoding"), written to path + ".tmp"
-// and renamed, so that `path` is always either absent or complete.
+// Inline binary, zlib, 64-bit headers (the header's "Encoding"), written to path + ".tmp" and
+// renamed, so that `path` is always either absent or complete.
 void write_polydata(vtkPolyData* pd, const std::string& path) {
   const std::string tmp = path + ".tmp";
   vtkNew<vtkXMLPolyDataWriter> writer;
@@ -125,8 +125,7 @@ void write_polydata(vtkPolyData* pd, const std::string& path) {
   writer->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, message);
   writer->SetFileName(tmp.c_str());
   writer->SetInputData(pd);
-  writer->SetDataModeToAppended();
-  writer->EncodeAppendedDataOff();
+  writer->SetDataModeToBinary();
   writer->SetCompressorTypeToZLib();
   writer->SetCompressionLevel(1);  // 40% faster than zlib's default 5, files 2.5% larger
   writer->SetHeaderTypeToUInt64();

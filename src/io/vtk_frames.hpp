@@ -15,7 +15,10 @@
 //                ("not a bond", so a ParaView Threshold at 0 or 1 keeps only bonds) and the
 //                ratios are NaN.
 //   field data   "step" (Int64), "TimeValue" (s; the name ParaView reads as the frame time)
-// Encoding: appended raw binary, zlib compressed, UInt64 block headers. Every file is written
+// Encoding: binary inline in each DataArray (base64 of zlib-compressed blocks, UInt64 block
+// headers), not appended raw data: Debian 12's ParaView 5.11 with its current libexpat (2.5.0
+// with the reparse-deferral fix) cannot read files whose raw data follow the XML, and the inline
+// form reads everywhere at about 1.3 x the size. Every file is written
 // under a temporary name (+ ".tmp") and renamed: a killed run leaves no partial file under a
 // frame's name.
 //

@@ -154,12 +154,12 @@ TEST(WriteFrame, VtkReaderSeesTheSameBallsAndBonds) {
   EXPECT_EQ(pd->GetFieldData()->GetArray("step")->GetDataType(), VTK_LONG_LONG);
   EXPECT_EQ(pd->GetFieldData()->GetArray("step")->GetTuple1(0), 123456789012.0);
   EXPECT_EQ(bits(pd->GetFieldData()->GetArray("TimeValue")->GetTuple1(0)), bits(0.0123456789));
-  // Encoding: appended raw binary, zlib.
+  // Encoding: inline binary, zlib; no appended raw data (which some ParaView builds cannot read).
   std::ifstream in(p);
   const std::string text((std::istreambuf_iterator<char>(in)), {});
   EXPECT_NE(text.find("compressor=\"vtkZLibDataCompressor\""), std::string::npos);
-  EXPECT_NE(text.find("format=\"appended\""), std::string::npos);
-  EXPECT_NE(text.find("<AppendedData encoding=\"raw\">"), std::string::npos);
+  EXPECT_NE(text.find("format=\"binary\""), std::string::npos);
+  EXPECT_EQ(text.find("<AppendedData"), std::string::npos);
   EXPECT_NE(text.find("header_type=\"UInt64\""), std::string::npos);
 }
 

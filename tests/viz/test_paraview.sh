@@ -66,6 +66,14 @@ pvpython "$SRC/tests/viz/data/make_contacts.py" "$WORK/run_contacts" > "$WORK/ma
 open_run contacts "$WORK/run_contacts" --contacts
 open_run contacts_hidden "$WORK/run_contacts"
 
+# A run of 408 balls with its contact networks as crumble writes them (inline binary data): every
+# frame and contacts file must read (open_run.py stops, status 1, on a file ParaView cannot read).
+"$CRUMBLE" run "$SRC/tests/cli/scenes/resume_triaxial.toml" --out "$WORK/run_large" > "$WORK/crumble_large.log" 2>&1 ||
+  fail "setup: crumble run of resume_triaxial.toml failed (see $WORK/crumble_large.log)"
+[ -f "$WORK/run_large/contacts.pvd" ] || fail "setup: resume_triaxial.toml wrote no contacts.pvd"
+open_run large "$WORK/run_large" --contacts
+echo "test_paraview: ok   a 408-ball run with its contact networks reads and renders"
+
 "$RENDER" "$RUN/frames/frame_000300.vtp" "$WORK/render.png" --size 800x600 \
   > "$WORK/render.log" 2>&1 || fail "render: crumble-render failed (see $WORK/render.log)"
 

@@ -193,12 +193,12 @@ def read_polydata(path):
     reader.Update()
     if failed:
         # Measured on Debian 12: ParaView 5.11 with libexpat1 2.5.0-1+deb12u5 fails on VTK XML
-        # files with appended data (crumble's encoding) beyond a few kB; with deb12u1 it reads
-        # them. Name that cause, as the reader's own message points at the file.
+        # files with appended raw data beyond a few kB (with deb12u1 it reads them). crumble
+        # writes its data inline, which reads with both; frames from another writer may not.
         raise RunError(f"{path}: ParaView cannot read this VTK PolyData file; if the file is "
-                       "complete, check `dpkg -l libexpat1`: ParaView 5.11 fails on appended "
-                       "data with Debian 12's libexpat1 2.5.0-1+deb12u5 (it works with "
-                       "2.5.0-1+deb12u1)")
+                       "complete and has <AppendedData>, that is the cause: ParaView 5.11 with "
+                       "Debian 12's libexpat1 2.5.0-1+deb12u5 fails on appended raw data (crumble "
+                       "writes its frames inline; rewrite the file with inline binary data)")
     return reader.GetOutput()
 
 

@@ -64,8 +64,8 @@ def main(run):
         writer = vtkXMLPolyDataWriter()
         writer.SetFileName(os.path.join(run, name))
         writer.SetInputData(contacts_of(reader.GetOutput()))
-        # ASCII, not VTK's default appended data: Debian 12's ParaView 5.11 with libexpat1
-        # 2.5.0-1+deb12u5 cannot read appended-data files beyond a few kB (it can with deb12u1)
+        # ASCII, not VTK's default appended data, which Debian 12's ParaView 5.11 with libexpat1
+        # 2.5.0-1+deb12u5 cannot read beyond a few kB (viz/README.md)
         writer.SetDataModeToAscii()
         if writer.Write() != 1:
             sys.exit(f"make_contacts: cannot write {name}")
