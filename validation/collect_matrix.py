@@ -38,9 +38,17 @@ def finished(folder):
 
 def copy_case(src, dst):
     os.makedirs(dst, exist_ok=True)
-    for name in ("summary.json", "inputs.txt", "psd.csv"):
+    for name in ("inputs.txt", "psd.csv"):
         if os.path.isfile(os.path.join(src, name)):
             shutil.copyfile(os.path.join(src, name), os.path.join(dst, name))
+    # summary.json names the prepared state a case started from by the path it was run with;
+    # in the repository that path is given relative to the runs folder (prep_.../prepared.bin),
+    # which the copied folders mirror, not as the absolute path of the machine that ran it.
+    with open(os.path.join(src, "summary.json")) as f:
+        text = f.read()
+    runs = os.path.dirname(os.path.abspath(src)) + os.sep
+    with open(os.path.join(dst, "summary.json"), "w") as f:
+        f.write(text.replace(json.dumps(runs)[1:-1], ""))
     for name in ("history.csv", "breaks.csv"):
         path = os.path.join(src, name)
         if os.path.isfile(path):
