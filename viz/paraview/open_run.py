@@ -15,12 +15,14 @@ What is shown, at the last frame:
             is proportional to the normal force; loaded hidden, shown with --contacts.
 --only-broken keeps the balls whose fragment has fewer balls than their agglomerate, --cut A
 removes the balls whose centre lies above the mid plane of the specimen along A; bonds go with
-their balls, the contact network is drawn whole. The camera is crumble-render's. The script saves the ParaView state RUN/crumble.pvsm
-(File > Load State reopens it); --screenshot renders the view off-screen to FILE.png.
+their balls, the contact network is drawn whole. The camera is crumble-render's. The script
+saves the ParaView state RUN/crumble.pvsm (File > Load State reopens it); --screenshot renders
+the view off-screen to FILE.png.
 
 The `paraview` GUI runs a --script without arguments (sys.argv is ['']) and without __file__,
-hence the environment variables, and one self-contained file (no module beside it to import). Errors name the folder, file or option and exit with status 2 (usage) or 1 (run data);
-inside the GUI they are raised as an exception shown in the Output Messages window.
+hence the environment variables, and one self-contained file (no module beside it to import).
+Errors name the folder, file or option and exit with status 2 (usage) or 1 (run data); inside
+the GUI they are raised as an exception shown in the Output Messages window.
 """
 import math
 import os
