@@ -1,0 +1,5 @@
+# The validation scripts that turn runs into the repository's tables: collect_matrix.py on a
+# runs folder made from committed cases (Debian's /usr/bin/python3 with python3-numpy).
+add_test(NAME collect_matrix
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/validation/test_collect_matrix.py
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/collect-matrix-test)
