@@ -29,6 +29,16 @@ struct VerletState {
   std::vector<std::pair<Index, Index>> scratch;
 };
 
+// The instruction sets the pair and ball kernels run on (core/lanes.hpp): two pairs (balls)
+// per instruction with SSE2, which every x86-64 CPU has; four with AVX; four with AVX-512VL's
+// 32 registers. All give the same bits (the lane tests and test_determinism check it): the
+// choice changes only the speed. Each Simulation holds its own, by default the fastest this
+// CPU runs.
+enum class InstructionSet { sse2, avx, avx512 };
+InstructionSet fastest_instruction_set();
+bool cpu_runs(InstructionSet k);
+const char* instruction_set_name(InstructionSet k);  // "sse2", "avx", "avx512"
+
 struct Simulation {
   Scene scene;
   EnergyLedger ledger;
@@ -41,6 +51,9 @@ struct Simulation {
   // exactly nothing; false computes everything (the tests compare the two).
   bool allow_skips = true;
   bool rotation = true;  // integrate spins: decided from can_spin() when the ledger restarts
+  // The kernels' instruction set (a runtime choice, not a state: not checkpointed); changed
+  // through use_instruction_set.
+  InstructionSet instruction_set = fastest_instruction_set();
   // Overlap limit of the divergence test, fraction of the smaller radius (overlap_limit() of
   // the deepest overlap at the ledger restart).
   double overlap_limit = kMaxOverlapGrowth;
@@ -66,17 +79,9 @@ void update_neighbors(Simulation& sim, bool force = false);
 // Critical time step of MODEL (6)-(7) over the current candidate pairs, bonds and walls, s.
 double critical_time_step(const Scene& s);
 
-// The instruction sets the pair and ball kernels run on (core/lanes.hpp): two pairs (balls)
-// per instruction with SSE2, which every x86-64 CPU has; four with AVX; four with AVX-512VL's
-// 32 registers. All give the same bits (the lane tests and test_determinism check it): the
-// choice changes only the speed. Process-wide; by default the fastest this CPU runs.
-// set_instruction_set picks one (benchmarks, tests) and throws std::invalid_argument for a set this
-// CPU cannot run.
-enum class InstructionSet { sse2, avx, avx512 };
-InstructionSet instruction_set();
-void set_instruction_set(InstructionSet k);
-bool cpu_runs(InstructionSet k);
-const char* instruction_set_name(InstructionSet k);  // "sse2", "avx", "avx512"
+// Makes sim's kernels run on k (benchmarks, tests); throws std::invalid_argument for a set
+// this CPU cannot run.
+void use_instruction_set(Simulation& sim, InstructionSet k);
 
 // Pair, bond and wall forces at step n (positions x(n), velocities v(n-1/2)); books friction
 // and released energies.

@@ -27,7 +27,7 @@ PairLanes<L> scene_lanes(const Scene& s, const Index* i, const Index* j) {
 // The passes below are written once over the lane type L and instantiated three times: with
 // Lane2 in functions for any x86-64 CPU, with Lane4 in functions with the "avx" target and in
 // functions with the AVX-512VL target (core/lanes_avx.hpp); compute_forces calls the set of
-// instruction_set().
+// the simulation's instruction_set.
 // flatten: the kernels and their helpers inline into the loops (and so become AVX code in the
 // AVX pair); out of line, g++ -O2 passes the kinematics and the results through memory at
 // every call. Inlining is value-neutral (-ffp-contract=off). Splitting a loop into a compute
@@ -186,7 +186,7 @@ void compute_forces(Simulation& sim) {
   for (std::size_t a = 0; a < N; ++a) { s.f[a].setZero(); s.t[a].setZero(); }
 
   // The order of the sums onto each ball: contacts, then bonds, each in (i, j) order, then walls.
-  switch (instruction_set()) {
+  switch (sim.instruction_set) {
     case InstructionSet::avx512: contact_pass4x(s, E); bond_pass4x(sim); break;
     case InstructionSet::avx: contact_pass4(s, E); bond_pass4(sim); break;
     case InstructionSet::sse2: contact_pass2(s, E); bond_pass2(sim); break;

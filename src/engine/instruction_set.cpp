@@ -7,26 +7,27 @@
 
 namespace crumble {
 
-namespace {
-
-InstructionSet instruction_set_in_use = cpu_has_avx512vl() ? InstructionSet::avx512 : cpu_has_avx() ? InstructionSet::avx : InstructionSet::sse2;
-
-}  // namespace
-
-InstructionSet instruction_set() { return instruction_set_in_use; }
+InstructionSet fastest_instruction_set() {
+  return cpu_has_avx512vl() ? InstructionSet::avx512
+         : cpu_has_avx()    ? InstructionSet::avx
+                            : InstructionSet::sse2;
+}
 
 bool cpu_runs(InstructionSet k) {
-  return k == InstructionSet::sse2 || (k == InstructionSet::avx && cpu_has_avx()) || (k == InstructionSet::avx512 && cpu_has_avx512vl());
+  return k == InstructionSet::sse2 || (k == InstructionSet::avx && cpu_has_avx()) ||
+         (k == InstructionSet::avx512 && cpu_has_avx512vl());
 }
 
 const char* instruction_set_name(InstructionSet k) {
   return k == InstructionSet::avx512 ? "avx512" : k == InstructionSet::avx ? "avx" : "sse2";
 }
 
-void set_instruction_set(InstructionSet k) {
-  if (!cpu_runs(k))
-    throw std::invalid_argument(std::string("kernels: ") + instruction_set_name(k) + " needs an instruction set this CPU does not report");
-  instruction_set_in_use = k;
+void use_instruction_set(Simulation& sim, InstructionSet k) {
+  if (!cpu_runs(k)) {
+    throw std::invalid_argument(std::string("instruction set ") + instruction_set_name(k) +
+                                ": this CPU does not report it");
+  }
+  sim.instruction_set = k;
 }
 
 }  // namespace crumble

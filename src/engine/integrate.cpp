@@ -167,8 +167,8 @@ void advance(Simulation& sim) {
   const bool weightless = std::memcmp(s.gravity.data(), Vec3::Zero().eval().data(), sizeof(Vec3)) == 0;
   BallSums sum{0.0, E.boundary, E.damping, E.body};
   const std::size_t far =
-      instruction_set() == InstructionSet::avx512 ? integrate_balls4x(s, sum, E.on, sim.rotation, weightless)
-      : instruction_set() == InstructionSet::avx  ? integrate_balls4(s, sum, E.on, sim.rotation, weightless)
+      sim.instruction_set == InstructionSet::avx512 ? integrate_balls4x(s, sum, E.on, sim.rotation, weightless)
+      : sim.instruction_set == InstructionSet::avx  ? integrate_balls4(s, sum, E.on, sim.rotation, weightless)
                                         : integrate_balls2(s, sum, E.on, sim.rotation, weightless);
   const double kinetic = sum.kinetic;
   E.boundary = sum.boundary;

@@ -81,17 +81,15 @@ TEST(Determinism, RigidMotionGivesMovedResult) {
 TEST(Determinism, EveryKernelSetGivesTheSameBits) {
   const SceneSpec spec = crushing_spec();
   ASSERT_TRUE(cpu_runs(InstructionSet::avx)) << "the four-lane kernels need AVX";
-  const InstructionSet fastest = instruction_set();
   std::vector<InstructionSet> sets{InstructionSet::sse2, InstructionSet::avx};
   if (cpu_runs(InstructionSet::avx512)) sets.push_back(InstructionSet::avx512);  // the rest run as avx
   std::vector<Simulation> runs;
   for (InstructionSet k : sets) {
     std::printf("kernels %s\n", instruction_set_name(k));
-    set_instruction_set(k);
     runs.push_back(build_simulation(spec));
+    use_instruction_set(runs.back(), k);
     run_stages(runs.back(), spec, {});
   }
-  set_instruction_set(fastest);
   const Simulation& two = runs[0];
   ASSERT_GT(two.breaks.size(), 0u) << "the test needs bonds to break";
   EXPECT_GT(two.ledger.friction, 0.0);  // slips happened, so the slip branch of the kernel ran

@@ -55,6 +55,9 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// The instruction set of the timed steps (--instruction-set=, default the fastest).
+InstructionSet timed_instruction_set = fastest_instruction_set();
+
 struct Timing {
   double wall_ns, cpu_ns;  // medians, ns per ball-step
 };
@@ -62,6 +65,7 @@ struct Timing {
 // Steps `sim` repeats x steps times; returns the medians and prints every repeat.
 Timing time_steps(Simulation& sim, int steps, int repeats, int frames_every, const char* label,
                   bool contacts = false) {
+  use_instruction_set(sim, timed_instruction_set);
 #ifdef CRUMBLE_HAVE_VTK
   std::unique_ptr<FrameSeries> frames;
   const std::string dir = (std::filesystem::temp_directory_path() / "crumble_bench_frames").string();
@@ -191,11 +195,15 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "bench_engine: --instruction-set=%s (allowed: sse2, avx, avx512)\n", k.c_str());
       return 2;
     }
-    set_instruction_set(k == "avx512" ? InstructionSet::avx512 : k == "avx" ? InstructionSet::avx : InstructionSet::sse2);
+    timed_instruction_set = k == "avx512" ? InstructionSet::avx512 : k == "avx" ? InstructionSet::avx : InstructionSet::sse2;
+    if (!cpu_runs(timed_instruction_set)) {
+      std::fprintf(stderr, "bench_engine: --instruction-set=%s: this CPU does not report it\n", k.c_str());
+      return 2;
+    }
     --argc;
     ++argv;
   }
-  std::printf("kernels: %s\n", instruction_set_name(instruction_set()));
+  std::printf("kernels: %s\n", instruction_set_name(timed_instruction_set));
   const std::string mode = argc > 1 ? argv[1] : "pack";
   if (mode == "scene" && argc > 2) {
     const int steps = arg_int(argc, argv, 3, 400), repeats = arg_int(argc, argv, 4, 3);
