@@ -1,5 +1,8 @@
-# The validation scripts that turn runs into the repository's tables: collect_matrix.py on a
-# runs folder made from committed cases (Debian's /usr/bin/python3 with python3-numpy).
+# The validation scripts that turn runs into the repository's tables, checked on run folders made
+# from committed cases (Debian's /usr/bin/python3 with python3-numpy).
 add_test(NAME collect_matrix
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/validation/test_collect_matrix.py
                  ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/collect-matrix-test)
+add_test(NAME sensitivity_report
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/validation/test_sensitivity_report.py
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/sensitivity-report-test)

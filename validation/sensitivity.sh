@@ -14,6 +14,8 @@
 #
 # Each reading is a validation/run_matrix.sh matrix of its own in OUT/<reading>, resumable the
 # same way (a stopped case continues from its checkpoint, a completed one is never rerun).
+# Then `validation/sensitivity_report.py OUT MATRIX_DIR` tabulates each reading against the
+# matrix case it varies (validation/sensitivity/README.md).
 set -euo pipefail
 
 REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -24,7 +26,7 @@ JOBS=$(nproc)
 CRUMBLE=${CRUMBLE:-$REPO/build/bin/crumble}
 DRY=()
 
-usage() { sed -n '2,17p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit "${1:-0}"; }
+usage() { sed -n '2,18p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit "${1:-0}"; }
 die() { echo "sensitivity.sh: $*" >&2; exit 2; }
 
 while (($#)); do

@@ -1,0 +1,74 @@
+#!/usr/bin/python3
+"""validation/sensitivity_report.py on readings made from a committed case of
+validation/small_matrix (s400e3_mu0.4): a reading identical to the matrix case shows no change,
+one whose q is 10% higher in every shear row shows +10.0% on peak q and no other change, and a
+reading case without a finished matrix case is listed as missing, not compared.
+
+    test_sensitivity_report.py SOURCE_DIR WORK_DIR
+"""
+import csv
+import gzip
+import io
+import os
+import shutil
+import sys
+
+src, work = sys.argv[1], sys.argv[2]
+sys.path.insert(0, os.path.join(src, "validation"))
+import sensitivity_report  # noqa: E402
+
+
+def fail(message):
+    print("FAIL:", message)
+    sys.exit(1)
+
+
+shutil.rmtree(work, ignore_errors=True)
+matrix = os.path.join(src, "validation", "small_matrix")
+case = "s400e3_mu0.4"
+sens, out = os.path.join(work, "sens"), os.path.join(work, "out")
+
+
+def reading(name, case_name, q_factor):
+    """SENS/<name>/<case_name>: the committed case, its shear rows' q times q_factor."""
+    folder = os.path.join(sens, name, case_name)
+    os.makedirs(folder)
+    for f in ("summary.json", "inputs.txt", "psd.csv"):
+        shutil.copyfile(os.path.join(matrix, case, f), os.path.join(folder, f))
+    with gzip.open(os.path.join(matrix, case, "breaks.csv.gz"), "rb") as i, open(os.path.join(folder, "breaks.csv"), "wb") as o:
+        shutil.copyfileobj(i, o)
+    with gzip.open(os.path.join(matrix, case, "history.csv.gz"), "rt", newline="") as f:
+        rows = list(csv.reader(f))
+    q, stage = rows[0].index("q"), rows[0].index("stage")
+    for r in rows[1:]:
+        if r[stage] == "shear":
+            r[q] = repr(float(r[q]) * q_factor)
+    text = io.StringIO()
+    csv.writer(text, lineterminator="\n").writerows(rows)
+    with open(os.path.join(folder, "history.csv"), "w") as f:
+        f.write(text.getvalue())
+
+
+reading("same", case, 1.0)
+reading("stronger", case, 1.1)
+reading("same", "s400e3_mu0.3", 1.0)  # no such matrix case
+sensitivity_report.main([sens, matrix, "--out", out])
+
+with open(os.path.join(out, "README.md")) as f:
+    text = f.read()
+rows = {tuple(c.strip() for c in line.split("|")[1:3]): [c.strip() for c in line.split("|")[3:-1]]
+        for line in text.splitlines() if line.startswith("| same") or line.startswith("| stronger")}
+same, stronger = rows.get(("same", case)), rows.get(("stronger", case))
+if same is None or stronger is None:
+    fail(f"rows missing: {sorted(rows)}")
+for label, cell in zip([m[0] for m in sensitivity_report.MEASURES], same):
+    if not (cell.endswith("(+0.0%)") or cell.endswith("(+0 pp)") or cell.endswith("(-)")):
+        fail(f"identical reading changes {label}: {cell}")
+if not stronger[0].endswith("(+10.0%)"):
+    fail(f"q 10% higher gives peak q {stronger[0]}")
+for label, cell in list(zip([m[0] for m in sensitivity_report.MEASURES], stronger))[1:]:
+    if not (cell.endswith("(+0.0%)") or cell.endswith("(+0 pp)") or cell.endswith("(-)")):
+        fail(f"a change of q alone changes {label}: {cell}")
+if "same/s400e3_mu0.3" not in text or ("same", "s400e3_mu0.3") in rows:
+    fail("the reading without a matrix case is not listed as missing")
+print("sensitivity_report: no change, +10% peak q and a missing matrix case all reported")

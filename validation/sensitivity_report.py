@@ -1,0 +1,110 @@
+#!/usr/bin/python3
+"""What the paper leaves unstated, reading by reading: each case of validation/sensitivity.sh
+against the matrix case of the same friction, stress and crushability.
+
+    /usr/bin/python3 validation/sensitivity_report.py SENS_DIR MATRIX_DIR [--out validation/sensitivity]
+
+SENS_DIR holds one run_matrix.sh folder per reading (SENS_DIR/<reading>/<case>); MATRIX_DIR the
+matrix's cases (a run_matrix.sh folder or validation/paper_matrix). Completed cases are copied to
+OUT/<reading>/<case>/ as collect_matrix.py copies them; OUT/README.md gets one row per reading
+and case: the quantities below for the matrix case and for the reading, and the change.
+
+The readings shear to 10% axial strain, so both sides are taken over 0-10%: the peak of q (its
+running mean over +-0.25% axial strain) and the strain at it, eps_v at 5% and 10%, B_b at 5% and
+10% and E_f / E_w at 10%. A change is the reading's value less the matrix's, relative to the
+matrix's value for q, B_b and E_f / E_w, in percentage points of strain for eps_v.
+"""
+import argparse
+import os
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import collect_matrix  # noqa: E402
+import report  # noqa: E402
+
+TO = 0.10  # axial strain the readings shear to
+
+
+# (label, kind): kind "rel" changes are relative to the matrix's value, "pp" in percentage points.
+MEASURES = [("peak q (kPa)", "rel"), ("at eps_a (%)", "pp"), ("eps_v at 5% (%)", "pp"),
+            ("eps_v at 10% (%)", "pp"), ("B_b at 5% (%)", "rel"), ("B_b at 10% (%)", "rel"),
+            ("E_f / E_w at 10%", "rel")]
+
+
+def measures(run):
+    """The values of MEASURES for one case, over 0-10% axial strain."""
+    e = run.c["axial_strain"]
+    inside = e <= TO + 1e-9
+    q = report.smooth(run, "q")[inside]
+    k = int(np.argmax(q))
+    return [q[k] / 1e3, 100.0 * float(e[inside][k]),
+            100.0 * report.at_strain(run, "volumetric_strain", 0.05),
+            100.0 * report.at_strain(run, "volumetric_strain", TO),
+            100.0 * report.at_strain(run, "bond_broken_ratio", 0.05),
+            100.0 * report.at_strain(run, "bond_broken_ratio", TO),
+            report.at_strain(run, "E_friction", TO) / report.at_strain(run, "E_boundary", TO)]
+
+
+def change(reading, matrix, kind):
+    if kind == "pp":
+        return f"{reading - matrix:+.3g} pp"
+    if matrix == 0.0:
+        return "-" if reading == 0.0 else "new"
+    return f"{100.0 * (reading - matrix) / abs(matrix):+.1f}%"
+
+
+def table(sens_out, matrix_dir):
+    """The README's rows, and the reading cases whose matrix case has not finished."""
+    matrix = {r.name: r for r in report.find_runs(matrix_dir, {}) if r.completed}
+    lines = ["| reading | case | " + " | ".join(m[0] for m in MEASURES) + " |",
+             "|" + "---|" * (2 + len(MEASURES))]
+    missing = []
+    for reading in sorted(os.listdir(sens_out)):
+        folder = os.path.join(sens_out, reading)
+        if not os.path.isdir(folder):
+            continue
+        for run in sorted((r for r in report.find_runs(folder, {}) if r.completed), key=lambda r: r.name):
+            base = matrix.get(run.name)
+            if base is None:
+                missing.append(f"{reading}/{run.name}")
+                continue
+            cells = [f"{b:.4g} -> {v:.4g} ({change(v, b, kind)})"
+                     for v, b, (_, kind) in zip(measures(run), measures(base), MEASURES)]
+            lines.append(f"| {reading} | {run.name} | " + " | ".join(cells) + " |")
+    return lines, missing
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("sens_dir")
+    p.add_argument("matrix_dir")
+    p.add_argument("--out", default=os.path.join(report.REPO, "validation", "sensitivity"))
+    a = p.parse_args(argv)
+    for d in (a.sens_dir, a.matrix_dir):
+        if not os.path.isdir(d):
+            p.error(f"{d} is not a folder")
+    for reading in sorted(os.listdir(a.sens_dir)):
+        folder = os.path.join(a.sens_dir, reading)
+        if not os.path.isdir(folder):
+            continue
+        for name in sorted(os.listdir(folder)):
+            src = os.path.join(folder, name)
+            if os.path.isdir(src) and collect_matrix.finished(src):
+                collect_matrix.copy_case(src, os.path.join(a.out, reading, name))
+    lines, missing = table(a.out, a.matrix_dir)
+    text = ["# Sensitivity: what the paper leaves unstated", "",
+            "Made by `validation/sensitivity_report.py` from `validation/sensitivity.sh`'s runs; "
+            "each cell is the matrix case's value -> the reading's (the change). " +
+            __doc__.split("\n\n")[2].replace("\n", " "), ""] + lines
+    if missing:
+        text += ["", "Readings whose matrix case has not finished: " + ", ".join(missing) + "."]
+    os.makedirs(a.out, exist_ok=True)
+    with open(os.path.join(a.out, "README.md"), "w") as f:
+        f.write("\n".join(text) + "\n")
+    print(os.path.join(a.out, "README.md"))
+
+
+if __name__ == "__main__":
+    main()
