@@ -138,3 +138,33 @@ TEST(FrameContacts, CollectionListsEveryFrameAlsoAfterAResume) {
   EXPECT_NE(pvd.find("contacts_" + second), std::string::npos) << pvd;
   EXPECT_NE(pvd.find("contacts_" + third), std::string::npos) << pvd;
 }
+
+// Inconsistent input is refused, naming what is wrong, and writes no file.
+TEST(FrameContacts, BadInputIsNamed) {
+  const std::vector<Vec3> x = {Vec3::Zero(), Vec3(1e-3, 0.0, 0.0)};
+  ContactFrameData c;
+  c.x = &x;
+  c.i = {0};
+  c.j = {1};
+  c.normal_force = {1.0};
+  c.shear_force = {0.0};
+  c.sliding = {0};
+  const std::string path = CRUMBLE_BINARY_DIR "/test_frame_contacts_bad.vtp";
+  std::filesystem::remove(path);
+  auto message = [&] {
+    try {
+      write_contacts_vtp(path, c);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_NE(message().find("same_agglomerate has 0 entries"), std::string::npos) << message();
+  c.same_agglomerate = {0};
+  c.j = {2};
+  EXPECT_NE(message().find("contact 0 joins balls 0 and 2 of 2"), std::string::npos) << message();
+  EXPECT_FALSE(std::filesystem::exists(path));
+  c.j = {1};
+  EXPECT_EQ(message(), "(no error)");
+  EXPECT_TRUE(std::filesystem::exists(path));
+}
