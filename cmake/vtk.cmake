@@ -30,3 +30,10 @@ if(CRUMBLE_TESTS)
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(render_frame PROPERTIES SKIP_RETURN_CODE 77)
 endif()
+
+if(CRUMBLE_TESTS)
+  # The animated PNG writer of crumble-render --movie, alone.
+  crumble_test(test_apng SOURCES tests/viz/test_apng.cpp viz/apng.cpp
+               LIBS VTK::IOImage VTK::CommonDataModel ZLIB::ZLIB)
+  target_include_directories(test_apng PRIVATE ${PROJECT_SOURCE_DIR}/viz)
+endif()
