@@ -5,6 +5,7 @@ add_library(crumble_engine STATIC
   src/engine/verlet_list.cpp
   src/engine/forces.cpp
   src/engine/instruction_set.cpp
+  src/engine/kernels.cpp
   src/engine/integrate.cpp
   src/engine/divergence_checks.cpp
   src/engine/time_step.cpp

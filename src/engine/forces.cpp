@@ -5,6 +5,7 @@
 
 #include "core/lanes_avx.hpp"
 #include "engine/engine.hpp"
+#include "engine/kernels.hpp"
 
 namespace crumble {
 
@@ -26,8 +27,8 @@ PairLanes<L> scene_lanes(const Scene& s, const Index* i, const Index* j) {
 
 // The passes below are written once over the lane type L and instantiated three times: with
 // Lane2 in functions for any x86-64 CPU, with Lane4 in functions with the "avx" target and in
-// functions with the AVX-512VL target (core/lanes_avx.hpp); compute_forces calls the set of
-// the simulation's instruction_set.
+// functions with the AVX-512VL target (core/lanes_avx.hpp); compute_forces calls them through
+// the table of engine/kernels.hpp.
 // flatten: the kernels and their helpers inline into the loops (and so become AVX code in the
 // AVX pair); out of line, g++ -O2 passes the kinematics and the results through memory at
 // every call. Inlining is value-neutral (-ffp-contract=off). Splitting a loop into a compute
@@ -147,13 +148,6 @@ void bond_pass(Simulation& sim) {
   }
 }
 
-[[gnu::flatten]] void contact_pass2(Scene& s, EnergyLedger& E) { contact_pass<Lane2>(s, E); }
-[[gnu::flatten]] void bond_pass2(Simulation& sim) { bond_pass<Lane2>(sim); }
-[[CRUMBLE_AVX, gnu::flatten]] void contact_pass4(Scene& s, EnergyLedger& E) { contact_pass<Lane4>(s, E); }
-[[CRUMBLE_AVX, gnu::flatten]] void bond_pass4(Simulation& sim) { bond_pass<Lane4>(sim); }
-[[CRUMBLE_AVX512, gnu::flatten]] void contact_pass4x(Scene& s, EnergyLedger& E) { contact_pass<Lane4>(s, E); }
-[[CRUMBLE_AVX512, gnu::flatten]] void bond_pass4x(Simulation& sim) { bond_pass<Lane4>(sim); }
-
 
 [[gnu::flatten]] void wall_pass(Scene& s, EnergyLedger& E) {
   for (Wall& W : s.walls) { W.force.setZero(); W.contacts = 0; }
@@ -179,6 +173,15 @@ void bond_pass(Simulation& sim) {
 
 }  // namespace
 
+namespace kernels {
+[[gnu::flatten]] void contact_pass2(Scene& s, EnergyLedger& E) { contact_pass<Lane2>(s, E); }
+[[gnu::flatten]] void bond_pass2(Simulation& sim) { bond_pass<Lane2>(sim); }
+[[CRUMBLE_AVX, gnu::flatten]] void contact_pass4(Scene& s, EnergyLedger& E) { contact_pass<Lane4>(s, E); }
+[[CRUMBLE_AVX, gnu::flatten]] void bond_pass4(Simulation& sim) { bond_pass<Lane4>(sim); }
+[[CRUMBLE_AVX512, gnu::flatten]] void contact_pass4x(Scene& s, EnergyLedger& E) { contact_pass<Lane4>(s, E); }
+[[CRUMBLE_AVX512, gnu::flatten]] void bond_pass4x(Simulation& sim) { bond_pass<Lane4>(sim); }
+}  // namespace kernels
+
 void compute_forces(Simulation& sim) {
   Scene& s = sim.scene;
   EnergyLedger& E = sim.ledger;
@@ -186,11 +189,9 @@ void compute_forces(Simulation& sim) {
   for (std::size_t a = 0; a < N; ++a) { s.f[a].setZero(); s.t[a].setZero(); }
 
   // The order of the sums onto each ball: contacts, then bonds, each in (i, j) order, then walls.
-  switch (sim.instruction_set) {
-    case InstructionSet::avx512: contact_pass4x(s, E); bond_pass4x(sim); break;
-    case InstructionSet::avx: contact_pass4(s, E); bond_pass4(sim); break;
-    case InstructionSet::sse2: contact_pass2(s, E); bond_pass2(sim); break;
-  }
+  const StepKernels& k = kernels_for(sim.instruction_set);
+  k.contacts(s, E);
+  k.bonds(sim);
   wall_pass(s, E);
 }
 

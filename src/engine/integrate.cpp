@@ -8,6 +8,7 @@
 #include "core/lanes_avx.hpp"
 #include "engine/divergence_checks.hpp"
 #include "engine/engine.hpp"
+#include "engine/kernels.hpp"
 #include "physics/leapfrog.hpp"
 
 namespace crumble {
@@ -36,11 +37,6 @@ bool can_spin(const Scene& s) {
 }
 
 namespace {
-
-// The balls' sums of one step (advance), J: kinetic energy, boundary, damping and body work.
-struct BallSums {
-  double kinetic, boundary, damping, body;
-};
 
 // One ball of advance, alone: a free ball through integrate_free, a held one (kFix bits) with
 // its given velocity, the agent holding it doing the work the pair forces do not get back
@@ -138,6 +134,9 @@ std::size_t integrate_balls(Scene& s, BallSums& sum, bool book, bool rotation, b
   return N;
 }
 
+}  // namespace
+
+namespace kernels {
 [[gnu::flatten]] std::size_t integrate_balls2(Scene& s, BallSums& sum, bool book, bool rotation, bool weightless) {
   return integrate_balls<Lane2>(s, sum, book, rotation, weightless);
 }
@@ -149,8 +148,7 @@ std::size_t integrate_balls(Scene& s, BallSums& sum, bool book, bool rotation, b
                                                               bool weightless) {
   return integrate_balls<Lane4>(s, sum, book, rotation, weightless);
 }
-
-}  // namespace
+}  // namespace kernels
 
 void advance(Simulation& sim) {
   Scene& s = sim.scene;
@@ -167,9 +165,7 @@ void advance(Simulation& sim) {
   const bool weightless = std::memcmp(s.gravity.data(), Vec3::Zero().eval().data(), sizeof(Vec3)) == 0;
   BallSums sum{0.0, E.boundary, E.damping, E.body};
   const std::size_t far =
-      sim.instruction_set == InstructionSet::avx512 ? integrate_balls4x(s, sum, E.on, sim.rotation, weightless)
-      : sim.instruction_set == InstructionSet::avx  ? integrate_balls4(s, sum, E.on, sim.rotation, weightless)
-                                        : integrate_balls2(s, sum, E.on, sim.rotation, weightless);
+      kernels_for(sim.instruction_set).balls(s, sum, E.on, sim.rotation, weightless);
   const double kinetic = sum.kinetic;
   E.boundary = sum.boundary;
   E.damping = sum.damping;
