@@ -56,6 +56,21 @@ def copy_case(src, dst):
                 shutil.copyfileobj(i, o)
 
 
+def copy_finished(runs_dir, out):
+    """Copies every finished case of runs_dir to out/<case>/ (copy_case), unless out holds it
+    from a summary.json at least as new."""
+    os.makedirs(out, exist_ok=True)
+    for name in sorted(os.listdir(runs_dir)):
+        src, dst = os.path.join(runs_dir, name), os.path.join(out, name)
+        if not (os.path.isdir(src) and finished(src)):
+            continue
+        old = os.path.join(dst, "summary.json")
+        if os.path.isfile(old) and os.path.getmtime(old) >= os.path.getmtime(os.path.join(src, "summary.json")):
+            continue
+        copy_case(src, dst)
+        print(f"copied {name}")
+
+
 def hours(seconds):
     return f"{seconds / 3600:.2f}"
 
@@ -110,16 +125,7 @@ def main(argv=None):
     a = p.parse_args(argv)
     if not os.path.isdir(a.runs_dir):
         p.error(f"{a.runs_dir} is not a folder")
-    os.makedirs(a.out, exist_ok=True)
-    for name in sorted(os.listdir(a.runs_dir)):
-        src, dst = os.path.join(a.runs_dir, name), os.path.join(a.out, name)
-        if not (os.path.isdir(src) and finished(src)):
-            continue
-        old = os.path.join(dst, "summary.json")
-        if os.path.isfile(old) and os.path.getmtime(old) >= os.path.getmtime(os.path.join(src, "summary.json")):
-            continue
-        copy_case(src, dst)
-        print(f"copied {name}")
+    copy_finished(a.runs_dir, a.out)
     lines = table(a.out)
     readme = os.path.join(a.out, "README.md")
     head = []

@@ -87,12 +87,8 @@ def main(argv=None):
             p.error(f"{d} is not a folder")
     for reading in sorted(os.listdir(a.sens_dir)):
         folder = os.path.join(a.sens_dir, reading)
-        if not os.path.isdir(folder):
-            continue
-        for name in sorted(os.listdir(folder)):
-            src = os.path.join(folder, name)
-            if os.path.isdir(src) and collect_matrix.finished(src):
-                collect_matrix.copy_case(src, os.path.join(a.out, reading, name))
+        if os.path.isdir(folder):
+            collect_matrix.copy_finished(folder, os.path.join(a.out, reading))
     lines, missing = table(a.out, a.matrix_dir)
     text = ["# Sensitivity: what the paper leaves unstated", "",
             "Made by `validation/sensitivity_report.py` from `validation/sensitivity.sh`'s runs; "
