@@ -42,14 +42,14 @@ set(CRUMBLE_PUBLIC_HEADERS
   engine/engine.hpp
   engine/scene.hpp
   engine/scene_build.hpp
+  input/scene_error.hpp
+  input/scene_spec.hpp
   io/scene_toml.hpp
   neighbors/neighbor_grid.hpp
   physics/bond_parallel.hpp
   physics/contact_linear.hpp
   protocol/measure.hpp
-  protocol/stages.hpp
-  spec/scene_error.hpp
-  spec/scene_spec.hpp)
+  protocol/stages.hpp)
 foreach(header IN LISTS CRUMBLE_PUBLIC_HEADERS)
   get_filename_component(floor ${header} DIRECTORY)
   install(FILES src/${header} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/crumble/${floor})

@@ -6,7 +6,7 @@
 #include <numbers>
 #include <numeric>
 
-#include "spec/scene_error.hpp"
+#include "input/scene_error.hpp"
 #include "specimen/specimen.hpp"
 
 namespace crumble {

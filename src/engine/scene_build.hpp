@@ -4,7 +4,7 @@
 #include <string>
 
 #include "engine/engine.hpp"
-#include "spec/scene_spec.hpp"
+#include "input/scene_spec.hpp"
 
 namespace crumble {
 

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "spec/scene_spec.hpp"
+#include "input/scene_spec.hpp"
 #include "io/scene_toml.hpp"
 
 namespace crumble {

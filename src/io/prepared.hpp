@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "io/checkpoint.hpp"
-#include "spec/scene_spec.hpp"
+#include "input/scene_spec.hpp"
 
 namespace crumble {
 

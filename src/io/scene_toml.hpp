@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "spec/scene_error.hpp"
-#include "spec/scene_spec.hpp"
+#include "input/scene_error.hpp"
+#include "input/scene_spec.hpp"
 
 namespace crumble {
 

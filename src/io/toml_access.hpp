@@ -13,7 +13,7 @@
 #include <string_view>
 #include <vector>
 
-#include "spec/scene_spec.hpp"
+#include "input/scene_spec.hpp"
 #include "io/scene_toml.hpp"
 
 namespace crumble::toml_access {

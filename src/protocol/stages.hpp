@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "spec/scene_spec.hpp"
+#include "input/scene_spec.hpp"
 #include "protocol/measure.hpp"
 
 namespace crumble {

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "core/vec.hpp"
-#include "spec/scene_spec.hpp"
+#include "input/scene_spec.hpp"
 #include "specimen/random.hpp"
 
 namespace crumble {

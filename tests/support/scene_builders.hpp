@@ -3,7 +3,7 @@
 #include <cstdint>
 #include <random>
 
-#include "spec/scene_spec.hpp"
+#include "input/scene_spec.hpp"
 
 namespace crumble::test {
 
