@@ -8,6 +8,7 @@
 
 #include "core/contact_frame.hpp"
 #include "core/pair_kinematics.hpp"
+#include "physics/coulomb_slip.hpp"
 
 namespace crumble {
 
@@ -31,13 +32,8 @@ struct ContactState {
 // The force law alone, over lanes (core/lanes.hpp: T = double for one contact, Lane2 or Lane4
 // for several).
 // Un: overlap (> 0); dUs: shear displacement increment of j relative to i in the new plane (m);
-// Fs_rot: the stored shear force already carried onto the new plane.
-// Friction dissipation (MODEL (19)): with the slip part dUs_slip = dUs - dUs_elastic and
-// dUs_elastic = -(Fs_new - Fs_rot)/Ks, E_f = -1/2 (Fs_rot + Fs_new) . dUs_slip, which closes
-// the energy balance exactly for the trapezoidal work of the shear force. It can come out
-// negative only in a step whose shear increment exceeds both the old and the new sliding
-// limit (a contact a step old reversing); such a step books 0 and its O(dt^2) mismatch stays
-// in the energy residual, so friction never adds energy.
+// Fs_rot: the stored shear force already carried onto the new plane. Fn = Kn Un (MODEL (15)),
+// the shear spring and its slip as physics/coulomb_slip.hpp.
 template <class T>
 struct LinearLaw {
   T Fn;      // N, >= 0
@@ -47,19 +43,9 @@ struct LinearLaw {
 template <class T>
 inline LinearLaw<T> linear_contact_law(T Kn, T Ks, T mu, T Un, const V3<T>& dUs,
                                        const V3<T>& Fs_rot) {
-  using std::sqrt;
-  LinearLaw<T> out{Kn * Un, Fs_rot - Ks * dUs, T(0.0)};
-  const T limit = mu * out.Fn;
-  const T F2 = dot(out.Fs, out.Fs);
-  const auto slips = F2 > limit * limit;
-  if (any(slips)) {  // a lane that does not slip keeps its values (select)
-    const V3<T> Fs_new = out.Fs * (limit / sqrt(F2));
-    const V3<T> dUs_slip = dUs + (Fs_new - Fs_rot) / Ks;
-    const T E_f = T(-0.5) * dot(Fs_rot + Fs_new, dUs_slip);
-    out.slip = select(slips, select(E_f > T(0.0), E_f, T(0.0)), out.slip);
-    out.Fs = select(slips, Fs_new, out.Fs);
-  }
-  return out;
+  const T Fn = Kn * Un;
+  const CoulombShear<T> shear = coulomb_shear(Ks, mu * Fn, dUs, Fs_rot);
+  return {Fn, shear.Fs, shear.slip};
 }
 
 struct LinearLawResult {
@@ -92,11 +78,16 @@ struct ContactLanes {
 // increment misses half the twist and the ledger's trapezoidal work and the stored energy
 // part at first order in dt (measured, tests/property/test_ledger_order.cpp).
 template <class T>
-inline V3<T> update_contact(ContactLanes<T>& s, const V3<T>& n, const V3<T>& n_mid, T Un,
-                            const V3<T>& V, T twist, double dt, T& slip) {
+inline V3<T> shear_increment(const V3<T>& n, const V3<T>& n_mid, const V3<T>& V, T twist,
+                             double dt) {
   const V3<T> dUs_mid = (V - dot(V, n_mid) * n_mid) * T(dt);  // m, in the mid-step plane
   const V3<T> dUs_twisted = dUs_mid + (T(0.5) * twist) * cross(n, dUs_mid);
-  const V3<T> dUs = dUs_twisted - n * dot(n, dUs_twisted);    // m, in the end plane
+  return dUs_twisted - n * dot(n, dUs_twisted);               // m, in the end plane
+}
+template <class T>
+inline V3<T> update_contact(ContactLanes<T>& s, const V3<T>& n, const V3<T>& n_mid, T Un,
+                            const V3<T>& V, T twist, double dt, T& slip) {
+  const V3<T> dUs = shear_increment(n, n_mid, V, twist, dt);
   const V3<T> zero(T(0.0), T(0.0), T(0.0));
   const V3<T> Fs_rot =
       any(s.active) ? select(s.active, rotate_onto_plane(s.Fs, s.n, n, twist), zero) : zero;
@@ -156,26 +147,44 @@ struct ContactLanesStep {
   T slip;        // J
 };
 
-// Ball-ball contact for one step, called only while the balls overlap (Un > 0).
-// n = (xj - xi)/|xj - xi|, xc = xi + (Ri - Un/2) n, V = velocity of j's contact point relative
-// to i's; the stored shear force is rotated onto the new plane before the increment.
+// The geometry and relative motion of two overlapping balls at one step (MODEL (10)-(14)),
+// shared by every ball-ball law. n = (xj - xi)/|xj - xi|, xc = xi + (Ri - Un/2) n, V = velocity
+// of j's contact point relative to i's on the mid-step frame.
+template <class T>
+struct ContactMotion {
+  V3<T> n, n_mid;  // unit normals i -> j at step n and at mid-step
+  T Un;            // m, overlap
+  V3<T> xc;        // m, contact point
+  V3<T> V;         // m/s, relative velocity of the contact points over [n-1, n]
+  T twist;         // rad, the mean spin of the two balls about n over the step
+};
+template <class T>
+inline ContactMotion<T> contact_motion(const PairLanes<T>& k, double dt) {
+  const V3<T> d = k.xj - k.xi;
+  const T dist = norm(d);
+  ContactMotion<T> m;
+  m.n = d / dist;
+  m.Un = k.Ri + k.Rj - dist;
+  m.xc = k.xi + (k.Ri - T(0.5) * m.Un) * m.n;
+  // Mid-step geometry (leapfrog: d(n-1) = d - dt (vj - vi) exactly); xc - xi = ((Ri - Rj) n + d)/2.
+  const V3<T> d_mid = d - T(0.5 * dt) * (k.vj - k.vi);              // m
+  m.n_mid = d_mid * (T(1.0) / norm(d_mid));                          // the projection normal
+  const V3<T> ri_mid = T(0.5) * ((k.Ri - k.Rj) * m.n_mid + d_mid);  // m, arm of i at mid-step
+  m.V = (k.vj + cross(k.wj, ri_mid - d_mid)) - (k.vi + cross(k.wi, ri_mid));
+  m.twist = T(0.5) * dot(k.wi + k.wj, m.n) * T(dt);
+  return m;
+}
+
+// Ball-ball contact for one step, called only while the balls overlap (Un > 0); the stored
+// shear force is rotated onto the new plane before the increment.
 template <class T>
 inline ContactLanesStep<T> contact_lanes_step(ContactLanes<T>& s, const PairLanes<T>& k,
                                               double dt) {
-  const V3<T> d = k.xj - k.xi;
-  const T dist = norm(d);
-  const V3<T> n = d / dist;
-  const T Un = k.Ri + k.Rj - dist;
-  const V3<T> xc = k.xi + (k.Ri - T(0.5) * Un) * n;
-  // Mid-step geometry (leapfrog: d(n-1) = d - dt (vj - vi) exactly); xc - xi = ((Ri - Rj) n + d)/2.
-  const V3<T> d_mid = d - T(0.5 * dt) * (k.vj - k.vi);         // m
-  const V3<T> n_mid = d_mid * (T(1.0) / norm(d_mid));           // the projection normal
-  const V3<T> ri_mid = T(0.5) * ((k.Ri - k.Rj) * n_mid + d_mid);  // m, arm of i at mid-step
-  const V3<T> V = (k.vj + cross(k.wj, ri_mid - d_mid)) - (k.vi + cross(k.wi, ri_mid));
+  const ContactMotion<T> m = contact_motion(k, dt);
   ContactLanesStep<T> out;
-  out.Fj = update_contact(s, n, n_mid, Un, V, T(0.5) * dot(k.wi + k.wj, n) * T(dt), dt, out.slip);
-  out.Ti = cross(xc - k.xi, -out.Fj);
-  out.Tj = cross(xc - k.xj, out.Fj);
+  out.Fj = update_contact(s, m.n, m.n_mid, m.Un, m.V, m.twist, dt, out.slip);
+  out.Ti = cross(m.xc - k.xi, -out.Fj);
+  out.Tj = cross(m.xc - k.xj, out.Fj);
   return out;
 }
 
@@ -215,16 +224,25 @@ struct WallForce {
 
 // Ball against a rigid plane moving at v_wall; n is the wall's inward unit normal (wall ->
 // ball) and Un = R - (x - point).n > 0. The same law, with the wall as body i.
+struct WallMotion {
+  Vec3 arm;      // m, from the ball centre to the contact point
+  Vec3 V;        // m/s, the ball's contact point relative to the wall over [n-1, n]
+  double twist;  // rad, the ball's spin about n over the step
+};
+inline WallMotion wall_motion(const Vec3& n, double Un, const Vec3& v, const Vec3& w, double R,
+                              const Vec3& v_wall, double dt) {
+  const Vec3 arm = -(R - 0.5 * Un) * n;
+  // The plane does not turn; the arm at mid-step, with Un(n-1) = Un + dt (v - v_wall).n.
+  const Vec3 arm_mid = -(R - 0.5 * (Un + 0.5 * dt * (v - v_wall).dot(n))) * n;
+  return {arm, (v + w.cross(arm_mid)) - v_wall, 0.5 * w.dot(n) * dt};
+}
 inline WallForce contact_wall_step(const LinearContactParams& p, ContactState& s,
                                    const Vec3& n, double Un, const Vec3& v,
                                    const Vec3& w, double R, const Vec3& v_wall, double dt) {
-  const Vec3 arm = -(R - 0.5 * Un) * n;  // from the ball centre to the contact point
-  // The plane does not turn; the arm at mid-step, with Un(n-1) = Un + dt (v - v_wall).n.
-  const Vec3 arm_mid = -(R - 0.5 * (Un + 0.5 * dt * (v - v_wall).dot(n))) * n;
-  const Vec3 V = (v + w.cross(arm_mid)) - v_wall;
+  const WallMotion m = wall_motion(n, Un, v, w, R, v_wall, dt);
   double slip;
-  const Vec3 F = update_contact(p, s, n, n, Un, V, 0.5 * w.dot(n) * dt, dt, slip);
-  return {F, arm.cross(F), slip};
+  const Vec3 F = update_contact(p, s, n, n, Un, m.V, m.twist, dt, slip);
+  return {F, m.arm.cross(F), slip};
 }
 
 // Stored elastic energy of a contact (MODEL (54)), J.
