@@ -47,6 +47,7 @@ set(CRUMBLE_PUBLIC_HEADERS
   io/scene_toml.hpp
   neighbors/neighbor_grid.hpp
   physics/bond_parallel.hpp
+  physics/coulomb_slip.hpp
   physics/contact_linear.hpp
   protocol/measure.hpp
   protocol/stages.hpp)
