@@ -4,6 +4,7 @@ add_library(crumble_engine STATIC
   src/engine/engine.cpp
   src/engine/verlet_list.cpp
   src/engine/forces.cpp
+  src/engine/contact_law_pass.cpp
   src/engine/instruction_set.cpp
   src/engine/kernels.cpp
   src/engine/integrate.cpp

@@ -277,13 +277,14 @@ int cmd_run(const std::string& path, std::string out_dir, const std::vector<std:
     // The folder starts with the preparation's rows, so its files are those of one whole run.
     std::filesystem::create_directories(out_dir);
     std::filesystem::remove(checkpoint_path(out_dir));
-    write_text(out_dir, "history.csv", pre.history);
+    const std::string history = history_in_this_layout(pre.history);
+    write_text(out_dir, "history.csv", history);
     write_text(out_dir, "breaks.csv", pre.breaks);
     write_text(out_dir, "psd.csv", pre.psd);
     // A version 2 prepared state has no walls.csv: the run's starts with its own rows.
     write_text(out_dir, "walls.csv", pre.walls.empty() ? walls_header(sim.scene.walls) + "\n" : pre.walls);
     OutputCursor cursor;
-    cursor.history_bytes = std::int64_t(pre.history.size());
+    cursor.history_bytes = std::int64_t(history.size());
     cursor.breaks_bytes = std::int64_t(pre.breaks.size());
     cursor.psd_bytes = std::int64_t(pre.psd.size());
     cursor.breaks_written = c.cursor.breaks_written;

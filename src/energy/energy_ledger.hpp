@@ -21,6 +21,7 @@ struct EnergyLedger {
   double body = 0.0;              // work of gravity and of applied loads
   double friction = 0.0;          // slip dissipation
   double damping = 0.0;           // local damping dissipation
+  double viscous = 0.0;           // contact dashpot dissipation
   double bond_released = 0.0;     // stored energy of bonds at the step they broke
   double contact_released = 0.0;  // shear-spring energy of contacts that separated while loaded
   // Stored now, J (strain and bond as of the last refresh_stored_energy, kinetic every step).
@@ -34,15 +35,15 @@ struct EnergyLedger {
   double residual() const {
     return boundary + body -
            ((strain - strain0) + (bond - bond0) + (kinetic - kinetic0) + friction + damping +
-            bond_released + contact_released);
+            viscous + bond_released + contact_released);
   }
   // The paper's E_d: everything the paper's PFC run did not separate, found by subtraction.
-  double paper_damping() const { return damping + bond_released + contact_released + residual(); }
+  double paper_damping() const { return damping + viscous + bond_released + contact_released + residual(); }
 
   // Start of a stage: cumulative terms restart at zero, stored terms become the new reference
   // (`on` is kept).
   void restart() {
-    boundary = body = friction = damping = bond_released = contact_released = 0.0;
+    boundary = body = friction = damping = viscous = bond_released = contact_released = 0.0;
     strain0 = strain;
     bond0 = bond;
     kinetic0 = kinetic;

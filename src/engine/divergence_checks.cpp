@@ -28,6 +28,15 @@ Index first_non_finite(const Scene& s) {
 // touching a wall or another ball is in the candidate lists (Verlet guarantee, update_neighbors),
 // so these lists are enough; ball-ball overlaps, read from the stored normal force, only when
 // pairs_too (every kOverlapStride steps).
+namespace {
+// m, the overlap of a touching pair at its last update: Fn / Kn under the linear law (the
+// stored force says it exactly), the stored overlap under contact laws.
+double pair_overlap(const Scene& s, std::size_t k) {
+  if (!s.pair_extra.empty()) return s.pair_extra[k].Un;
+  return s.pairs[k].state.Fn / s.pairs[k].law.Kn;
+}
+}  // namespace
+
 void check_contacts(const Scene& s, double limit, bool pairs_too) {
   for (const WallPair& p : s.wall_pairs) {
     const Wall& W = s.walls[std::size_t(p.wall)];
@@ -42,9 +51,10 @@ void check_contacts(const Scene& s, double limit, bool pairs_too) {
                    num(limit) + " r)", kTooSoft);
   }
   if (!pairs_too) return;
-  for (const Pair& p : s.pairs) {
+  for (std::size_t k = 0; k < s.pairs.size(); ++k) {
+    const Pair& p = s.pairs[k];
     if (!p.state.active) continue;
-    const double Un = p.state.Fn / p.law.Kn, r_small = std::min(s.r[p.i], s.r[p.j]);
+    const double Un = pair_overlap(s, k), r_small = std::min(s.r[p.i], s.r[p.j]);
     if (overlap_too_deep(Un, r_small, limit))
       diverged(s, DivergenceCause::overlap, p.i,
                "overlaps ball " + std::to_string(p.j) + " by " + num(Un / r_small) +
@@ -59,8 +69,10 @@ double deepest_overlap(const Scene& s) {
     const double r = s.r[p.ball];
     deepest = std::max(deepest, (r - (s.x[p.ball] - W.point).dot(W.normal)) / r);
   }
-  for (const Pair& p : s.pairs)
-    if (p.state.active) deepest = std::max(deepest, p.state.Fn / p.law.Kn / std::min(s.r[p.i], s.r[p.j]));
+  for (std::size_t k = 0; k < s.pairs.size(); ++k) {
+    const Pair& p = s.pairs[k];
+    if (p.state.active) deepest = std::max(deepest, pair_overlap(s, k) / std::min(s.r[p.i], s.r[p.j]));
+  }
   return deepest;
 }
 

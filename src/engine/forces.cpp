@@ -4,6 +4,7 @@
 #include <cstddef>
 
 #include "core/lanes_avx.hpp"
+#include "engine/contact_law_pass.hpp"
 #include "engine/engine.hpp"
 #include "engine/kernels.hpp"
 
@@ -190,18 +191,25 @@ void compute_forces(Simulation& sim) {
 
   // The order of the sums onto each ball: contacts, then bonds, each in (i, j) order, then walls.
   const StepKernels& k = kernels_for(sim.instruction_set);
-  k.contacts(s, E);
+  const bool laws = !s.contact_laws.empty();
+  if (laws) law_contact_pass(s, E);
+  else k.contacts(s, E);
   k.bonds(sim);
-  wall_pass(s, E);
+  if (laws) law_wall_pass(s, E);
+  else wall_pass(s, E);
 }
 
 void refresh_stored_energy(Simulation& sim) {
   const Scene& s = sim.scene;
   double strain = 0.0, bond = 0.0;
-  for (const Pair& p : s.pairs)
-    if (p.state.active) strain += contact_energy(p.law, p.state);
-  for (const WallPair& p : s.wall_pairs)
-    if (p.state.active) strain += contact_energy({p.Kn, p.Ks, p.mu}, p.state);
+  if (!s.contact_laws.empty()) {
+    strain = law_contact_energy(s);
+  } else {
+    for (const Pair& p : s.pairs)
+      if (p.state.active) strain += contact_energy(p.law, p.state);
+    for (const WallPair& p : s.wall_pairs)
+      if (p.state.active) strain += contact_energy({p.Kn, p.Ks, p.mu}, p.state);
+  }
   for (const Bond& b : s.bonds) bond += bond_energy(s.bond_params[std::size_t(b.material)], b.state);
   sim.ledger.strain = strain;
   sim.ledger.bond = bond;

@@ -7,6 +7,7 @@
 
 #include "core/vec.hpp"
 #include "physics/bond_parallel.hpp"
+#include "physics/contact_law.hpp"
 #include "physics/contact_linear.hpp"
 
 namespace crumble {
@@ -71,6 +72,17 @@ struct Scene {
   std::vector<Bond> bonds;           // sorted by (i, j)
   std::vector<BondParams> bond_params;  // by bond material
   std::vector<Wall> walls;
+
+  // Contact laws beyond the plain linear one (MODEL sections 2b, 2c). Empty when every contact
+  // is linear without dashpots: such a scene runs the lane kernels. Otherwise one law per
+  // ordered pair of ball materials, at material[i] * M + material[j] (M materials), then one per
+  // ball material and wall, at M * M + material * walls + wall; every pair and wall pair then
+  // keeps a ContactExtra beside it, in the same order.
+  std::vector<ContactLaw> contact_laws;
+  std::uint32_t law_materials = 0;        // M
+  std::vector<std::uint16_t> material;    // ball material index, with contact_laws
+  std::vector<ContactExtra> pair_extra;   // parallel to pairs
+  std::vector<ContactExtra> wall_pair_extra;  // parallel to wall_pairs
 
   Vec3 gravity = Vec3::Zero();  // m/s^2
   double damping = 0.0;         // local damping alpha

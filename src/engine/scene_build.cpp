@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <numbers>
 #include <numeric>
+#include <optional>
 
 #include "input/scene_error.hpp"
 #include "specimen/specimen.hpp"
@@ -18,8 +19,9 @@ constexpr const char* kBoxWallNames[6] = {"x-", "x+", "y-", "y+", "z-", "z+"};
 
 Vec3 vec(const Array3& a) { return {a[0], a[1], a[2]}; }
 
-void add_ball(Scene& s, const MaterialSpec& m, const Vec3& x, double r, Index agglomerate,
+void add_ball(Scene& s, const SceneSpec& spec, int material, const Vec3& x, double r, Index agglomerate,
               double density_scaling) {
+  const MaterialSpec& m = spec.materials[std::size_t(material)];
   const double mass = m.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
   const double inertia = 0.4 * mass * r * r;
   s.x.push_back(x);
@@ -40,6 +42,7 @@ void add_ball(Scene& s, const MaterialSpec& m, const Vec3& x, double r, Index ag
   s.mu.push_back(m.friction);
   s.fixed.push_back(0);
   s.agglomerate.push_back(agglomerate);
+  s.material.push_back(std::uint16_t(material));
 }
 
 std::string g(double x) {  // a few significant digits, for messages
@@ -71,6 +74,45 @@ void check_time_step(const SceneSpec& spec, double dt) {
   }
 }
 
+// The smaller of the given coefficients of restitution, none if neither is given.
+std::optional<double> pair_restitution(std::optional<double> a, std::optional<double> b) {
+  if (a && b) return std::min(*a, *b);
+  return a ? a : b;
+}
+ContactLaw contact_law(bool hertz, double E_star, double G_star, std::optional<double> e, bool no_tension) {
+  ContactLaw law;
+  law.model = hertz ? ContactModel::hertz_mindlin : ContactModel::linear;
+  if (hertz) law.hertz = {E_star, G_star};
+  law.zeta = e ? damping_ratio(*e) : 0.0;
+  law.no_tension = no_tension;
+  return law;
+}
+
+// Scene::contact_laws (MODEL sections 2b, 2c): left empty when every material is linear and no
+// material or wall asks for dashpots, so that such a scene runs the lane kernels.
+void add_contact_laws(Scene& s, const SceneSpec& spec) {
+  bool needed = false;
+  for (const MaterialSpec& m : spec.materials)
+    needed = needed || m.contact == ContactLawSpec::hertz_mindlin || m.restitution;
+  for (const WallSpec& w : spec.walls) needed = needed || w.restitution;
+  if (!needed) return;
+  s.law_materials = std::uint32_t(spec.materials.size());
+  for (const MaterialSpec& a : spec.materials)
+    for (const MaterialSpec& b : spec.materials)
+      s.contact_laws.push_back(contact_law(
+          a.contact == ContactLawSpec::hertz_mindlin,
+          effective_young_modulus(a.young_modulus, a.poisson_ratio, b.young_modulus, b.poisson_ratio),
+          effective_shear_modulus(a.young_modulus, a.poisson_ratio, b.young_modulus, b.poisson_ratio),
+          pair_restitution(a.restitution, b.restitution), a.no_tension || b.no_tension));
+  for (const MaterialSpec& a : spec.materials)
+    for (const WallSpec& w : spec.walls)
+      s.contact_laws.push_back(contact_law(
+          a.contact == ContactLawSpec::hertz_mindlin,
+          effective_young_modulus(a.young_modulus, a.poisson_ratio, w.young_modulus, w.poisson_ratio),
+          effective_shear_modulus(a.young_modulus, a.poisson_ratio, w.young_modulus, w.poisson_ratio),
+          pair_restitution(a.restitution, w.restitution), a.no_tension));
+}
+
 void add_bond(Scene& s, const SceneSpec& spec, Index i, Index j, int material) {
   const double lambda = spec.bond_materials[std::size_t(material)].radius_factor;
   s.bonds.push_back({i, j, material, make_bond(s.x[i], s.x[j], s.r[i], s.r[j], lambda)});
@@ -93,9 +135,8 @@ Simulation build_simulation(const SceneSpec& spec, BuildReport* report) {
   if (spec.specimen) {
     const SpecimenSpec& sp = *spec.specimen;
     const Specimen gen = build_specimen(sp, spec.run.seed);
-    const MaterialSpec& m = spec.materials[std::size_t(sp.ball_material)];
     for (std::size_t a = 0; a < gen.x.size(); ++a)
-      add_ball(s, m, gen.x[a], gen.r[a], gen.agglomerate[a], s.density_scaling);
+      add_ball(s, spec, sp.ball_material, gen.x[a], gen.r[a], gen.agglomerate[a], s.density_scaling);
     for (const auto& [i, j] : gen.bonds) add_bond(s, spec, i, j, sp.bond_material);
     rep.generated = true;
     rep.exo_scale_factor = gen.exo.scale_factor;
@@ -121,8 +162,7 @@ Simulation build_simulation(const SceneSpec& spec, BuildReport* report) {
     }
   } else {
     for (const BallSpec& b : spec.balls) {
-      const MaterialSpec& m = spec.materials[std::size_t(b.material)];
-      add_ball(s, m, vec(b.position), b.radius, b.agglomerate, s.density_scaling);
+      add_ball(s, spec, b.material, vec(b.position), b.radius, b.agglomerate, s.density_scaling);
       const std::size_t a = s.size() - 1;
       s.v[a] = vec(b.velocity);
       s.w[a] = vec(b.angular_velocity);
@@ -141,6 +181,8 @@ Simulation build_simulation(const SceneSpec& spec, BuildReport* report) {
       s.walls.push_back(W);
     }
   }
+
+  add_contact_laws(s, spec);
 
   // Verlet skin: a fraction of the mean ball radius.
   const double mean_r = s.size() ? std::accumulate(s.r.begin(), s.r.end(), 0.0) / double(s.size()) : 0.0;

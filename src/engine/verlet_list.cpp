@@ -37,6 +37,21 @@ WallPair new_wall_pair(const Scene& s, Index ball, int wall) {
                   std::min(s.mu[ball], W.mu), ContactState{}};
 }
 
+// The law of a new pair and of a new wall pair, by the layout of Scene::contact_laws. A
+// Hertz-Mindlin pair has no linear stiffnesses (its balls give none): Kn = Ks = 0.
+bool linear(const Scene& s, const ContactExtra& x) { return s.contact_laws[x.law].model == ContactModel::linear; }
+ContactExtra new_extra(const Scene& s, Index i, Index j) {
+  ContactExtra x;
+  x.law = std::uint32_t(s.material[i]) * s.law_materials + s.material[j];
+  return x;
+}
+ContactExtra new_wall_extra(const Scene& s, Index ball, int wall) {
+  ContactExtra x;
+  x.law = s.law_materials * s.law_materials +
+          std::uint32_t(s.material[ball]) * std::uint32_t(s.walls.size()) + std::uint32_t(wall);
+  return x;
+}
+
 }  // namespace
 
 void update_neighbors(Simulation& sim, bool force) {
@@ -56,17 +71,27 @@ void update_neighbors(Simulation& sim, bool force) {
   ++V.rebuilds;
   V.grid.find_pairs(s.x, s.r, V.skin, V.scratch);
   // Merge: both lists are sorted by (i, j); surviving pairs keep their springs.
+  // A scene with contact laws keeps each pair's ContactExtra beside it, merged the same way.
+  const bool laws = !s.contact_laws.empty();
   std::vector<Pair> merged;
+  std::vector<ContactExtra> extra;
   merged.reserve(V.scratch.size());
+  if (laws) extra.reserve(V.scratch.size());
   std::size_t o = 0;
   for (const auto& [i, j] : V.scratch) {
     while (o < s.pairs.size() && std::make_pair(s.pairs[o].i, s.pairs[o].j) < std::make_pair(i, j)) ++o;
-    if (o < s.pairs.size() && s.pairs[o].i == i && s.pairs[o].j == j) merged.push_back(s.pairs[o]);
-    else merged.push_back(new_pair(s, i, j));
+    const bool kept = o < s.pairs.size() && s.pairs[o].i == i && s.pairs[o].j == j;
+    merged.push_back(kept ? s.pairs[o] : new_pair(s, i, j));
+    if (laws) {
+      extra.push_back(kept ? s.pair_extra[o] : new_extra(s, i, j));
+      if (!kept && !linear(s, extra.back())) merged.back().law.Kn = merged.back().law.Ks = 0.0;
+    }
   }
   s.pairs.swap(merged);
+  s.pair_extra.swap(extra);
 
   std::vector<WallPair> wall_merged;
+  std::vector<ContactExtra> wall_extra;
   std::size_t ow = 0;
   for (int k = 0; k < int(s.walls.size()); ++k)
     for (std::size_t a = 0; a < N; ++a) {
@@ -74,12 +99,15 @@ void update_neighbors(Simulation& sim, bool force) {
       const auto key = std::make_pair(k, Index(a));
       while (ow < s.wall_pairs.size() &&
              std::make_pair(s.wall_pairs[ow].wall, s.wall_pairs[ow].ball) < key) ++ow;
-      if (ow < s.wall_pairs.size() && s.wall_pairs[ow].wall == k && s.wall_pairs[ow].ball == Index(a))
-        wall_merged.push_back(s.wall_pairs[ow]);
-      else
-        wall_merged.push_back(new_wall_pair(s, Index(a), k));
+      const bool kept = ow < s.wall_pairs.size() && s.wall_pairs[ow].wall == k && s.wall_pairs[ow].ball == Index(a);
+      wall_merged.push_back(kept ? s.wall_pairs[ow] : new_wall_pair(s, Index(a), k));
+      if (laws) {
+        wall_extra.push_back(kept ? s.wall_pair_extra[ow] : new_wall_extra(s, Index(a), k));
+        if (!kept && !linear(s, wall_extra.back())) wall_merged.back().Kn = wall_merged.back().Ks = 0.0;
+      }
     }
   s.wall_pairs.swap(wall_merged);
+  s.wall_pair_extra.swap(wall_extra);
   V.x_ref = s.x;
   V.wall_ref.resize(s.walls.size());
   for (std::size_t k = 0; k < s.walls.size(); ++k) V.wall_ref[k] = s.walls[k].point;

@@ -22,12 +22,23 @@ struct RunSpec {
   double density_scaling = 1.0;    // >= 1: inertia multiplier for quasi-static runs (MODEL (1))
 };
 
+// The contact law of a material's contacts (MODEL sections 2, 2b): both balls of a pair, or a
+// ball and a wall, use their material's law; a scene refuses two materials of different laws.
+enum class ContactLawSpec : std::uint8_t { linear, hertz_mindlin };
+
 struct MaterialSpec {
   std::string name;
   double density = 0.0;   // kg/m^3
-  double kn = 0.0;        // N/m, ball normal stiffness (contacts put two balls in series)
-  double ks = 0.0;        // N/m, ball shear stiffness
+  double kn = 0.0;        // N/m, ball normal stiffness (contacts put two balls in series); linear
+  double ks = 0.0;        // N/m, ball shear stiffness; linear
   double friction = 0.0;  // Coulomb coefficient, contact uses min(mu_i, mu_j)
+  ContactLawSpec contact = ContactLawSpec::linear;
+  double young_modulus = 0.0;  // Pa, hertz_mindlin
+  double poisson_ratio = 0.0;  // [0, 0.5), hertz_mindlin
+  // Dashpots (MODEL section 2c): the normal coefficient of restitution in (0, 1], absent: none.
+  // A pair uses the smaller of its two bodies' values.
+  std::optional<double> restitution;
+  bool no_tension = false;  // the dashpot never pulls (total normal force >= 0)
 };
 
 struct BondMaterialSpec {
@@ -67,9 +78,13 @@ struct WallSpec {
   Array3 point{};     // m, a point on the plane
   Array3 normal{};    // unit inward normal (normalised by the reader)
   Array3 velocity{};  // m/s, prescribed (free stages); servo stages set their own
-  double kn = 0.0;    // N/m, wall stiffness (in series with the ball's)
+  double kn = 0.0;    // N/m, wall stiffness (in series with the ball's); linear balls
   double ks = 0.0;    // N/m
   double friction = 0.0;
+  // Against Hertz-Mindlin balls: the wall's elastic constants (young_modulus = inf: rigid).
+  double young_modulus = 0.0;  // Pa
+  double poisson_ratio = 0.0;
+  std::optional<double> restitution;  // (0, 1], the pair takes the smaller with the ball's
   int line = 0;
 };
 

@@ -27,20 +27,21 @@ static_assert(sizeof(Pair) == 104, "update visit(Pair) in checkpoint.cpp");
 static_assert(sizeof(WallPair) == 96, "update visit(WallPair) in checkpoint.cpp");
 static_assert(sizeof(BondState) == 152, "update visit(BondState) in checkpoint.cpp");
 static_assert(sizeof(BondParams) == 40, "update visit(BondParams) in checkpoint.cpp");
-static_assert(sizeof(EnergyLedger) == 13 * 8, "update visit(EnergyLedger) in checkpoint.cpp");
-static_assert(sizeof(Row) == 248, "update visit(Row) in checkpoint.cpp");
+static_assert(sizeof(EnergyLedger) == 14 * 8, "update visit(EnergyLedger) in checkpoint.cpp");
+static_assert(sizeof(Row) == 256, "update visit(Row) in checkpoint.cpp");
 static_assert(sizeof(Wall) == 208, "update visit(Wall) in checkpoint.cpp");
-static_assert(sizeof(Scene) == 640, "update visit(Scene) in checkpoint.cpp");
-static_assert(sizeof(Simulation) == 992, "update visit(Simulation) in checkpoint.cpp");
+static_assert(sizeof(Scene) == 744, "update visit(Scene) in checkpoint.cpp");
+static_assert(sizeof(Simulation) == 1104, "update visit(Simulation) in checkpoint.cpp");
 static_assert(sizeof(BreakRecord) == 64, "update visit(Simulation)'s breaks in checkpoint.cpp");
-static_assert(sizeof(RunProgress) == 408, "update visit(RunProgress) in checkpoint.cpp");
-static_assert(sizeof(StageResult) == 336, "update visit(StageResult) in checkpoint.cpp");
+static_assert(sizeof(RunProgress) == 416, "update visit(RunProgress) in checkpoint.cpp");
+static_assert(sizeof(StageResult) == 344, "update visit(StageResult) in checkpoint.cpp");
 static_assert(sizeof(Fragment) == 24, "update visit(RunProgress)'s fragments in checkpoint.cpp");
 static_assert(sizeof(OutputCursor) == 80, "update visit(OutputCursor) in checkpoint.cpp");
 
 // Appends fields to a byte string.
 struct Writer {
   std::string buf;
+  std::uint32_t version = kCheckpointVersion;  // the fields of this format
   void raw(const void* p, std::size_t n) { buf.append(static_cast<const char*>(p), n); }
   void operator()(const bool& b) { const char c = b ? 1 : 0; raw(&c, 1); }
   template <class T>
@@ -68,6 +69,7 @@ struct Reader {
   std::size_t pos;
   std::size_t end;
   const std::string& source;
+  std::uint32_t version;  // of the file: fields added later are absent from earlier files
   void raw(void* p, std::size_t n) {
     if (n > end - pos) throw CheckpointError(source + ": truncated payload");
     std::memcpy(p, buf.data() + pos, n);
@@ -137,7 +139,12 @@ template <class A, class S> void visit_wall(A& a, S& w) {
 template <class A, class S> void visit_ledger(A& a, S& e) {
   a(e.on); a(e.boundary); a(e.body); a(e.friction); a(e.damping); a(e.bond_released); a(e.contact_released);
   a(e.strain); a(e.bond); a(e.kinetic); a(e.strain0); a(e.bond0); a(e.kinetic0);
+  if (a.version >= 4) a(e.viscous);
 }
+template <class A, class S> void visit_contact_law(A& a, S& l) {
+  a(l.model); a(l.hertz.E_star); a(l.hertz.G_star); a(l.zeta); a(l.no_tension);
+}
+template <class A, class S> void visit_extra(A& a, S& x) { a(x.law); a(x.Un); a(x.k_t); a(x.Fdn); a(x.Fds); }
 template <class A, class S> void visit_row(A& a, S& r) {
   a(r.step); a(r.time); a(r.stage); a(r.axial_strain); a(r.volumetric_strain); a(r.sigma_1);
   a(r.sigma_3); a(r.q); a(r.p); a(r.stress_ratio); a(r.bonds_intact); a(r.bond_broken_ratio);
@@ -153,6 +160,12 @@ template <class A, class S> void visit_scene(A& a, S& s) {
   a.seq(s.walls, [&](auto& w) { visit_wall(a, w); });
   a(s.gravity); a(s.damping); a(s.density_scaling); a(s.dt); a(s.time); a(s.step);
   a(s.stage_friction); a(s.stage_intra_friction); a(s.suspend_breakage);
+  if (a.version >= 4) {
+    a.seq(s.contact_laws, [&](auto& l) { visit_contact_law(a, l); });
+    a(s.law_materials); a(s.material);
+    a.seq(s.pair_extra, [&](auto& x) { visit_extra(a, x); });
+    a.seq(s.wall_pair_extra, [&](auto& x) { visit_extra(a, x); });
+  }
 }
 // Not stored: the Verlet grid's and pair finder's scratch arrays and the bond pass's laws
 // (rebuilt on use).
@@ -220,8 +233,15 @@ std::string checkpoint_path(const std::string& dir) { return dir + "/checkpoint.
 
 std::string checkpoint_bytes(const std::string& scene_hash, const std::string& commit,
                              const Simulation& sim, const RunProgress& progress,
-                             const OutputCursor& cursor, const CheckpointExtras& extras) {
+                             const OutputCursor& cursor, const CheckpointExtras& extras,
+                             std::uint32_t format_version) {
+  if (format_version < 3 || format_version > kCheckpointVersion)
+    throw std::invalid_argument("checkpoint_bytes: format version " + std::to_string(format_version) +
+                                " is not one this build writes (3 to " + std::to_string(kCheckpointVersion) + ")");
+  if (format_version < 4 && !sim.scene.contact_laws.empty())
+    throw std::invalid_argument("checkpoint_bytes: format version 3 cannot hold contact laws");
   Writer w;
+  w.version = format_version;
   w(scene_hash);
   w(commit);
   w(sim.scene.step);
@@ -236,7 +256,7 @@ std::string checkpoint_bytes(const std::string& scene_hash, const std::string& c
     w(extras.prepared->walls);
   }
   std::string out(kMagic, sizeof kMagic);
-  const std::uint32_t version = kCheckpointVersion;
+  const std::uint32_t version = format_version;
   const std::uint64_t length = w.buf.size();
   out.append(reinterpret_cast<const char*>(&version), 4);
   out.append(reinterpret_cast<const char*>(&length), 8);
@@ -272,7 +292,7 @@ Checkpoint parse_checkpoint(const std::string& bytes, const std::string& source)
     throw CheckpointError(source + ": checksum mismatch (the file is corrupted); not loaded");
   Checkpoint c;
   c.checksum = sum;
-  Reader r{bytes, kHeader, kHeader + length, source};
+  Reader r{bytes, kHeader, kHeader + length, source, version};
   std::int64_t step;
   r(c.scene_hash);
   r(c.commit);

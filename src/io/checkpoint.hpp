@@ -22,8 +22,10 @@
 // The payload starts with the scene hash (scene file + --set overrides), the crumble commit
 // and the step; version 2 then has the run's origin (CheckpointExtras: the prepared state it
 // started from, the stage it prepares) and, after the cursor, the optional prepared section,
-// which from version 3 ends with walls.csv. Version 1 files (no extras) and version 2 files (a
-// prepared section without walls.csv) are still read. A checkpoint is written to DIR/checkpoint.bin.tmp, flushed to disk (fsync) and
+// which from version 3 ends with walls.csv; version 4 adds the ledger's viscous term and the
+// scene's contact laws with each pair's ContactExtra. Version 1 files (no extras), version 2
+// files (a prepared section without walls.csv) and version 3 files (linear contacts only) are
+// still read. A checkpoint is written to DIR/checkpoint.bin.tmp, flushed to disk (fsync) and
 // renamed over DIR/checkpoint.bin, so a kill at any moment leaves the previous one intact.
 #pragma once
 #include <cstdint>
@@ -37,7 +39,7 @@
 
 namespace crumble {
 
-inline constexpr std::uint32_t kCheckpointVersion = 3;
+inline constexpr std::uint32_t kCheckpointVersion = 4;
 
 // A checkpoint that cannot be used: truncated, corrupted, from another format or scene.
 struct CheckpointError : std::runtime_error { using std::runtime_error::runtime_error; };
@@ -84,10 +86,13 @@ struct Checkpoint {
   std::uint64_t checksum = 0;  // FNV-1a 64 of the payload: identifies the file's content
 };
 
-// Serialises to the format above (header, payload, checksum).
+// Serialises to the format above (header, payload, checksum). An earlier format_version (3:
+// a scene without contact laws) writes what an earlier crumble wrote, for the tests of the
+// readers of earlier files.
 std::string checkpoint_bytes(const std::string& scene_hash, const std::string& commit,
                              const Simulation& sim, const RunProgress& progress,
-                             const OutputCursor& cursor, const CheckpointExtras& extras = {});
+                             const OutputCursor& cursor, const CheckpointExtras& extras = {},
+                             std::uint32_t format_version = kCheckpointVersion);
 // The checksum checkpoint_bytes wrote at the end of `bytes` (Checkpoint::checksum once parsed).
 std::uint64_t checkpoint_checksum(const std::string& bytes);
 // Parses what checkpoint_bytes wrote. Throws CheckpointError naming `source` and what is wrong

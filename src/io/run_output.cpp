@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 
 #include "breakage/psd.hpp"
@@ -14,7 +15,31 @@ const char* const kHistoryHeader =
     "step,time,stage,axial_strain,volumetric_strain,sigma_1,sigma_3,q,p,stress_ratio,"
     "bonds_intact,bond_broken_ratio,breakage_index,breakage_index_hardin,fragments,E_boundary,"
     "E_body,E_strain,E_bond,E_friction,E_kinetic,E_damping,E_bond_released,E_contact_released,"
+    "energy_residual,E_d_paper,E_viscous";
+
+// The header before E_viscous: the rows of a prepared state written by an earlier crumble.
+const char* const kHistoryHeaderBeforeViscous =
+    "step,time,stage,axial_strain,volumetric_strain,sigma_1,sigma_3,q,p,stress_ratio,"
+    "bonds_intact,bond_broken_ratio,breakage_index,breakage_index_hardin,fragments,E_boundary,"
+    "E_body,E_strain,E_bond,E_friction,E_kinetic,E_damping,E_bond_released,E_contact_released,"
     "energy_residual,E_d_paper";
+
+std::string history_in_this_layout(const std::string& text) {
+  const std::string old_header = std::string(kHistoryHeaderBeforeViscous) + "\n";
+  if (text.rfind(old_header, 0) != 0) return text;
+  // Each row gains E_viscous: 0 where the energy columns hold values (no dashpots existed),
+  // empty where they are empty ([output] energy = false, a row ending in ",,").
+  std::string out = std::string(kHistoryHeader) + "\n";
+  std::size_t at = old_header.size();
+  while (at < text.size()) {
+    std::size_t end = text.find('\n', at);
+    if (end == std::string::npos) end = text.size();
+    const std::string row = text.substr(at, end - at);
+    out += row + (row.size() >= 2 && row.compare(row.size() - 2, 2, ",,") == 0 ? "," : ",0") + "\n";
+    at = end + 1;
+  }
+  return out;
+}
 
 namespace {
 
@@ -100,7 +125,16 @@ std::int64_t bytes_of_lines(const std::string& path, std::int64_t lines) {
 }  // namespace
 
 RunOutput::RunOutput(const std::string& dir, const OutputCursor& c) : dir_(dir) {
-  history_ = reopen_at(dir + "/history.csv", c.history_bytes);
+  const std::string history = dir + "/history.csv";
+  if (std::ifstream in(history); in) {
+    std::string header;
+    std::getline(in, header);
+    if (header != kHistoryHeader)
+      throw std::runtime_error("cannot resume: " + history + " has the columns of another crumble (its header is not "
+                               "this build's, which ends in E_viscous); resume with the build that started the run, "
+                               "or start it again");
+  }
+  history_ = reopen_at(history, c.history_bytes);
   const std::string walls = dir + "/walls.csv";
   if (std::filesystem::exists(walls))  // its header and one row per history row kept
     walls_ = reopen_at(walls, bytes_of_lines(walls, lines_in(dir + "/history.csv", c.history_bytes)));
@@ -170,12 +204,12 @@ void RunOutput::history_row(const Row& r) {
   index_field(history_, r.breakage_index_hardin);
   std::fprintf(history_, "%lld,", (long long)r.fragments);
   if (E.on)
-    std::fprintf(history_, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
+    std::fprintf(history_, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
                  E.boundary, E.body, E.strain - E.strain0, E.bond - E.bond0, E.friction,
                  E.kinetic - E.kinetic0, E.damping, E.bond_released, E.contact_released,
-                 E.residual(), E.paper_damping());
-  else  // [output] energy = false: the eleven energy columns are there, empty
-    std::fprintf(history_, ",,,,,,,,,,\n");
+                 E.residual(), E.paper_damping(), E.viscous);
+  else  // [output] energy = false: the twelve energy columns are there, empty
+    std::fprintf(history_, ",,,,,,,,,,,\n");
   check(history_, "history.csv");
 }
 

@@ -51,6 +51,8 @@ class RunOutput {
 
 // The columns of history.csv, in order (the ledger's terms, MODEL section 7, then the paper's E_d by subtraction).
 extern const char* const kHistoryHeader;
+// history.csv text of an earlier layout (before E_viscous) in this one; other text unchanged.
+std::string history_in_this_layout(const std::string& text);
 
 // walls.csv's header: step, time, then for each wall (by its name, or wall<k> without one)
 // <name>_d (m: the plane is n.x = d, n the inward unit normal), <name>_Fn (N: the normal force

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string_view>
@@ -31,7 +32,10 @@ const Keys kTopKeys = {"run",      "material", "bond_material", "ball",   "bond"
 const Keys kNamedArrays = {"material", "bond_material", "ball", "bond", "wall", "stage"};
 const Keys kBallKeys = {"material", "position", "radius", "velocity",
                         "angular_velocity", "fixed", "force", "moment"};
-const Keys kWallKeys = {"name", "point", "normal", "velocity", "kn", "ks", "friction"};
+const Keys kWallKeys = {"name", "point", "normal", "velocity", "kn", "ks", "young_modulus", "poisson_ratio",
+                        "friction", "restitution"};
+// Poisson's ratio of an isotropic elastic solid whose bulk modulus stays positive: [0, 0.5).
+constexpr Range kPoisson{0, 0.5, false, true};
 const Keys kStageKeys = {"name", "kind", "duration", "steps", "confining_stress", "friction",
                          "intra_friction", "stress_tolerance", "unbalanced_ratio", "max_steps",
                          "platen_velocity", "axial_strain", "servo_gain", "servo_max_speed",
@@ -81,6 +85,7 @@ class SceneReader {
     read_specimen(root);
     read_stages(root);
     read_output(root.sub_table("output"));
+    check_hertz_mindlin(root);
     if (spec_.balls.empty() && !spec_.specimen)
       fail(root.at(), "ball", "the scene has no balls", "[[ball]] entries, [import] or a [specimen]");
     return std::move(spec_);
@@ -104,13 +109,42 @@ class SceneReader {
   void read_materials(const Section& root) {
     const auto materials = root.table_array("material");
     for (std::size_t k = 0; k < materials.size(); ++k) {
-      const Section s(*materials[k], file_, {"name", "density", "kn", "ks", "friction"}, "material", int(k));
+      const Section s(*materials[k], file_,
+                      {"name", "density", "contact", "kn", "ks", "young_modulus", "poisson_ratio", "friction",
+                       "restitution", "no_tension"},
+                      "material", int(k));
       MaterialSpec m;
       m.name = *s.name(spec_.materials, true);
       m.density = s.number("density", kPositive);
-      m.kn = s.number("kn", kPositive);
-      m.ks = s.number("ks", kPositive);
+      const std::string law = s.opt_text("contact", {"linear", "hertz_mindlin"}).value_or("linear");
+      m.contact = law == "hertz_mindlin" ? ContactLawSpec::hertz_mindlin : ContactLawSpec::linear;
+      // Every pair of materials may touch, and a pair takes one law: one law per scene.
+      if (k > 0 && m.contact != spec_.materials[0].contact) {
+        const toml::node* n = s.find("contact");
+        fail(n ? where(*n, file_) : s.at(), s.key("contact"),
+             "'" + law + "' while material '" + spec_.materials[0].name + "' uses the other law",
+             "the same contact law for every material of the scene");
+      }
+      // The keys of the other law are refused rather than ignored.
+      const Keys hertz_keys = {"young_modulus", "poisson_ratio"}, linear_keys = {"kn", "ks"};
+      for (std::string_view other : m.contact == ContactLawSpec::hertz_mindlin ? linear_keys : hertz_keys)
+        if (const toml::node* n = s.find(other))
+          s.fail_at(*n, other, "given for a material with contact = '" + law + "'",
+                    m.contact == ContactLawSpec::hertz_mindlin ? "young_modulus and poisson_ratio (Hertz-Mindlin)"
+                                                               : "kn and ks (linear); young_modulus and "
+                                                                 "poisson_ratio with contact = 'hertz_mindlin'");
+      if (m.contact == ContactLawSpec::linear) {
+        m.kn = s.number("kn", kPositive);
+        m.ks = s.number("ks", kPositive);
+      } else {
+        m.young_modulus = s.number("young_modulus", kPositive);
+        m.poisson_ratio = s.number("poisson_ratio", kPoisson);
+      }
       m.friction = s.number("friction", kNonNegative);
+      m.restitution = s.opt_number("restitution", kUpperUnit);
+      if (const toml::node* n = s.find("no_tension"); n && !m.restitution)
+        s.fail_at(*n, "no_tension", "given without restitution (no dashpot to limit)", "only together with restitution");
+      m.no_tension = s.boolean("no_tension", m.no_tension);
       spec_.materials.push_back(m);
     }
     const auto bond_materials = root.table_array("bond_material");
@@ -224,6 +258,24 @@ class SceneReader {
     }
   }
 
+  // What a Hertz-Mindlin scene cannot have: its stiffness depends on the overlap, so no critical
+  // time step follows from the scene (run.dt is required), and the servo walls of the
+  // isotropic and triaxial stages and the generated specimen set their gains and walls from
+  // linear stiffnesses.
+  void check_hertz_mindlin(const Section& root) const {
+    if (spec_.materials.empty() || spec_.materials[0].contact != ContactLawSpec::hertz_mindlin) return;
+    if (!spec_.run.dt)
+      fail(root.at(), "run.dt",
+           "required with contact = 'hertz_mindlin': the contact stiffness grows with the overlap, so no "
+           "critical time step follows from the scene",
+           "a time step in s (> 0), a small fraction of the contact duration (for example 1/100 of it)");
+    for (const StageSpec& st : spec_.stages)
+      if (st.kind != StageKind::free)
+        fail(file_ + ":" + std::to_string(st.line), "stage." + st.name + ".kind",
+             "a servo stage with contact = 'hertz_mindlin' (the servo gain uses linear stiffnesses)",
+             "kind = 'free' stages with Hertz-Mindlin materials");
+  }
+
   void read_walls(const Section& root) {
     const auto walls = root.table_array("wall");
     for (std::size_t k = 0; k < walls.size(); ++k) {
@@ -242,9 +294,31 @@ class SceneReader {
           std::sqrt(w.normal[0] * w.normal[0] + w.normal[1] * w.normal[1] + w.normal[2] * w.normal[2]);
       for (double& c : w.normal) c /= length;
       w.velocity = s.vec3("velocity", Array3{});
-      w.kn = s.number("kn", kPositive);
-      w.ks = s.number("ks", kPositive);
+      // A wall meets the scene's one contact law (read_materials): its stiffnesses, or its
+      // elastic constants ("rigid": E = inf), and the keys of the other law are refused.
+      const bool hertz = !spec_.materials.empty() && spec_.materials[0].contact == ContactLawSpec::hertz_mindlin;
+      const Keys refused = hertz ? Keys{"kn", "ks"} : Keys{"young_modulus", "poisson_ratio"};
+      for (std::string_view other : refused)
+        if (const toml::node* n = s.find(other))
+          s.fail_at(*n, other, "given while the materials use contact = '" +
+                                   std::string(hertz ? "hertz_mindlin" : "linear") + "'",
+                    hertz ? "young_modulus (Pa, or \"rigid\") and poisson_ratio" : "kn and ks");
+      if (hertz) {
+        const toml::node* E = s.find("young_modulus");
+        if (E && E->is_string()) {
+          if (E->as_string()->get() != "rigid")
+            s.fail_at(*E, "young_modulus", "'" + E->as_string()->get() + "'", "a Young's modulus in Pa (> 0) or \"rigid\"");
+          w.young_modulus = std::numeric_limits<double>::infinity();
+        } else {
+          w.young_modulus = s.number("young_modulus", kPositive);
+        }
+        w.poisson_ratio = s.number("poisson_ratio", kPoisson);
+      } else {
+        w.kn = s.number("kn", kPositive);
+        w.ks = s.number("ks", kPositive);
+      }
       w.friction = s.number("friction", kNonNegative);
+      w.restitution = s.opt_number("restitution", kUpperUnit);
       w.line = s.line();
       spec_.walls.push_back(w);
     }

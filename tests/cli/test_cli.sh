@@ -40,7 +40,7 @@ done
 grep -q '"energy_residual": null' "$work/noenergy/summary.json" || fail "summary gives a residual with the ledger off"
 awk -F, 'NR > 1 && $16 != "" { bad = 1 } END { exit bad }' "$work/noenergy/history.csv" || fail "E_boundary written with the ledger off"
 
-# SIGTERM part-way: exit 130, summary says interrupted, every history row complete (26 fields).
+# SIGTERM part-way: exit 130, summary says interrupted, every history row complete (27 fields).
 "$crumble" run "$src/scenes/small_triaxial.toml" --out "$work/sig" > "$work/sig.log" 2>&1 &
 pid=$!
 sleep 3
@@ -48,7 +48,7 @@ kill -TERM $pid
 wait $pid; code=$?
 [ $code -eq 130 ] || fail "SIGTERM gave exit $code"
 grep -q '"status": "interrupted' "$work/sig/summary.json" || fail "summary does not say interrupted"
-awk -F, 'NR > 1 && NF != 26 { bad = 1 } END { exit bad }' "$work/sig/history.csv" || fail "incomplete history row"
+awk -F, 'NR > 1 && NF != 27 { bad = 1 } END { exit bad }' "$work/sig/history.csv" || fail "incomplete history row"
 # Disk full part-way (/dev/full answers every write with ENOSPC): the first checkpoint cannot be
 # written, the run stops with exit 4 and a message naming the file, and the rows written before
 # stay complete and the summary says why it failed.
@@ -59,5 +59,5 @@ ln -s /dev/full "$work/full/checkpoint.bin.tmp"
 grep -q "checkpoint.bin.tmp.*No space left" "$work/full.log" || fail "disk-full message does not name the file and the cause"
 grep -q '"status": "failed: cannot write' "$work/full/summary.json" || fail "summary does not say the write failed"
 [ "$(wc -l < "$work/full/history.csv")" -eq 3 ] || fail "history should hold its header and the rows of steps 500 and 1000"
-awk -F, 'NR > 1 && NF != 26 { bad = 1 } END { exit bad }' "$work/full/history.csv" || fail "incomplete history row after disk full"
+awk -F, 'NR > 1 && NF != 27 { bad = 1 } END { exit bad }' "$work/full/history.csv" || fail "incomplete history row after disk full"
 echo "cli: all checks passed"

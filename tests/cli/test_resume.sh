@@ -18,9 +18,9 @@ want=$(state_hash "$work/straight")
 # two platens (z-, z+) over the box section (Lx = -d(x+) - d(x-), the planes n.x = d), to
 # rounding (1e-9 relative: the two files print 17 digits of the same doubles).
 paste -d, "$work/straight/history.csv" "$work/straight/walls.csv" | awk -F, '
-  NR == 1 { if ($27 != "step" || $42 != "z-_Fn" || $45 != "z+_Fn") bad = "walls.csv header " $27 " " $42 " " $45; next }
-  { if ($1 != $27) bad = "row " NR ": step " $1 " against " $27
-    s1 = 0.5 * ($42 + $45) / ((-$32 - $29) * (-$38 - $35)); d = s1 - $6; if (d < 0) d = -d
+  NR == 1 { if ($28 != "step" || $43 != "z-_Fn" || $46 != "z+_Fn") bad = "walls.csv header " $28 " " $43 " " $46; next }
+  { if ($1 != $28) bad = "row " NR ": step " $1 " against " $28
+    s1 = 0.5 * ($43 + $46) / ((-$33 - $30) * (-$39 - $36)); d = s1 - $6; if (d < 0) d = -d
     if (d > 1e-9 * ($6 < 0 ? -$6 : $6) + 1e-6) bad = "row " NR ": sigma_1 " $6 " against " s1 " from walls.csv" }
   END { if (bad != "") { print bad; exit 1 } }' > "$work/walls.check" || fail "walls.csv: $(cat "$work/walls.check")"
 

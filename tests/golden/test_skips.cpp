@@ -170,7 +170,7 @@ TEST(Skips, LedgerOffWritesEmptyEnergyColumns) {
     return f;
   };
   const auto h = fields(header), a = fields(off), b = fields(on);
-  ASSERT_EQ(h.size(), 26u);
+  ASSERT_EQ(h.size(), 27u);  // through E_viscous
   ASSERT_EQ(a.size(), h.size());
   ASSERT_EQ(b.size(), h.size());
   for (std::size_t k = 0; k < h.size(); ++k) {

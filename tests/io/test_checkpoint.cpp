@@ -178,12 +178,19 @@ TEST(Checkpoint, RefusesDamagedForeignAndOtherVersionFiles) {
 
 TEST(Checkpoint, ReadsVersionOneFiles) {
   // Version 1 had no run origin (prepared state, --prepare stage) and no prepared section. Made
-  // from a version 2 file without them: the origin's three empty strings and step, the empty
-  // --prepare stage (40 bytes after the step) and the final "no prepared section" flag.
+  // from a version 3 file (as an earlier crumble wrote it) without them: the origin's three
+  // empty strings and step, the empty --prepare stage (40 bytes after the step) and the final
+  // "no prepared section" flag. A version 3 file of a scene without contact laws differs from
+  // version 2 only in the prepared section, which these files lack.
   const SceneSpec spec = test::gas_in_box(3, 1e-3, 0.5, 0.4, 0.1, 2e-6, 50);
   const Recorded r = run(spec, build_simulation(spec), {}, {50});
   ASSERT_EQ(r.checkpoints.size(), 1u);
-  const std::string v2 = r.checkpoints[0];
+  const Checkpoint now = parse_checkpoint(r.checkpoints[0], "v4.bin");
+  const std::string v2 = checkpoint_bytes("scene", "commit", now.sim, now.progress, now.cursor, now.extras, 3);
+  // Version 3 read back is the same state, and written again in version 3 the same file.
+  const Checkpoint v3 = parse_checkpoint(v2, "v3.bin");
+  EXPECT_EQ(state_hash(v3.sim.scene), r.hash);
+  EXPECT_EQ(checkpoint_bytes("scene", "commit", v3.sim, v3.progress, v3.cursor, v3.extras, 3), v2);
   const std::size_t header = 20, after_step = header + 8 + 5 + 8 + 6 + 8;  // "scene", "commit", step
   std::string payload = v2.substr(header, v2.size() - header - 8);
   payload.erase(after_step - header, 40);
@@ -203,8 +210,8 @@ TEST(Checkpoint, ReadsVersionOneFiles) {
   EXPECT_EQ(state_hash(c.sim.scene), r.hash);
   EXPECT_TRUE(c.extras.started_from.hash.empty());
   EXPECT_FALSE(c.extras.prepared.has_value());
-  // Written again, it is the version 2 file it came from.
-  EXPECT_EQ(checkpoint_bytes("scene", "commit", c.sim, c.progress, c.cursor), v2);
+  // Written again in version 3, it is the file it came from.
+  EXPECT_EQ(checkpoint_bytes("scene", "commit", c.sim, c.progress, c.cursor, {}, 3), v2);
 }
 
 TEST(Checkpoint, RefusesAValidChecksumOverIndicesOutOfRange) {
