@@ -27,6 +27,7 @@ endif()
 if(CRUMBLE_TESTS)
   crumble_test(test_analytic SOURCES validation/test_analytic.cpp
                LIBS crumble_engine crumble_io)
+  crumble_test(test_chung_ooi SOURCES validation/chung_ooi/test_chung_ooi.cpp LIBS crumble_engine)
 endif()
 
 if(CRUMBLE_TESTS)

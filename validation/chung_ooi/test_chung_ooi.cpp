@@ -1,0 +1,257 @@
+// Chung and Ooi's benchmark tests at particle impact level ("Benchmark tests for verifying
+// discrete element modelling codes at particle impact level", Granular Matter 13, 2011), run with
+// the Hertz-Mindlin contact (MODEL section 2b) and its dashpots (section 2c). Each test states
+// its reference, the criterion, and prints one VALIDATION row per quantity into the ctest log;
+// validation/chung_ooi/README.md has the table and where each reference value comes from.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <string>
+
+#include "engine/scene_build.hpp"
+
+using namespace crumble;
+
+namespace {
+
+struct Material {
+  const char* name;
+  double E, nu, rho;  // Pa, -, kg/m^3
+};
+// The materials of the tests (the paper's Table 2, as the public implementations list them).
+constexpr Material kGlass{"glass", 4.8e10, 0.20, 2800.0};
+constexpr Material kLimestone{"limestone", 2.0e10, 0.25, 2500.0};
+constexpr Material kAlAlloy2{"Al alloy", 7.0e10, 0.30, 2699.0};  // test 2
+constexpr Material kMgAlloy{"Mg alloy", 4.0e10, 0.35, 1800.0};
+constexpr Material kAlOxide{"Al oxide", 3.8e11, 0.23, 4000.0};
+constexpr Material kCastIron{"cast iron", 1.0e11, 0.25, 7000.0};
+constexpr Material kAlAlloy{"Al alloy", 7.0e10, 0.33, 2700.0};  // tests 4, 6, 7
+
+void report(const std::string& quantity, double expected, double observed, double tol, bool relative = true) {
+  const double err = relative ? std::abs(observed - expected) / std::abs(expected) : std::abs(observed - expected);
+  std::printf("VALIDATION | %s | expected %.6g | observed %.6g | %s error %.3g | tolerance %.3g\n", quantity.c_str(),
+              expected, observed, relative ? "rel." : "abs.", err, tol);
+}
+
+MaterialSpec material(const Material& m, double friction, std::optional<double> e = std::nullopt) {
+  MaterialSpec s;
+  s.name = "m";
+  s.density = m.rho;
+  s.contact = ContactLawSpec::hertz_mindlin;
+  s.young_modulus = m.E;
+  s.poisson_ratio = m.nu;
+  s.friction = friction;
+  s.restitution = e;
+  return s;
+}
+
+BallSpec ball(const std::array<double, 3>& x, double R, const std::array<double, 3>& v,
+              const std::array<double, 3>& w = {0, 0, 0}) {
+  BallSpec b;
+  b.material = 0;
+  b.position = x;
+  b.radius = R;
+  b.velocity = v;
+  b.angular_velocity = w;
+  return b;
+}
+
+// A free scene without local damping or gravity, run with dt = (Hertz contact time)/steps.
+SceneSpec impact_scene(const MaterialSpec& m, std::vector<BallSpec> balls, double dt) {
+  SceneSpec s;
+  s.path = "chung_ooi";
+  s.run.dt = dt;
+  s.run.local_damping = 0.0;
+  s.materials = {m};
+  s.balls = std::move(balls);
+  StageSpec st;
+  st.name = "impact";
+  st.steps = 1;
+  s.stages = {st};
+  s.output.energy = true;
+  return s;
+}
+
+// The rigid plane z = 0 (a wall of E = inf: E* = E/(1 - nu^2), G* = G/(2 - nu)).
+WallSpec rigid_floor(double friction, std::optional<double> e) {
+  WallSpec w;
+  w.name = "floor";
+  w.point = {0, 0, 0};
+  w.normal = {0, 0, 1};
+  w.young_modulus = std::numeric_limits<double>::infinity();
+  w.poisson_ratio = 0.0;
+  w.friction = friction;
+  w.restitution = e;
+  return w;
+}
+
+// Hertz's elastic impact (MODEL (58)): closing speed v, effective E*, R*, m*.
+struct HertzImpact {
+  double overlap, force, duration;  // m, N, s
+};
+HertzImpact hertz_impact(double E_star, double R_star, double m_star, double v) {
+  const double k = 4.0 / 3.0 * E_star * std::sqrt(R_star);
+  const double d = std::pow(15.0 * m_star * v * v / (16.0 * E_star * std::sqrt(R_star)), 0.4);
+  // t_c = 2 (d/v) int_0^1 (1 - x^{5/2})^{-1/2} dx = 2.943275 d / v (the integral is (2/5) B(2/5, 1/2))
+  return {d, k * std::pow(d, 1.5), 2.943275 * d / v};
+}
+
+// Steps until the bodies part (no contact after having touched) and returns what was seen.
+struct Seen {
+  double overlap = 0.0, force = 0.0, duration = 0.0;  // m, N, s (largest overlap and force)
+  Simulation sim;
+};
+Seen run_impact(Simulation sim, bool wall, std::int64_t max_steps) {
+  Seen out;
+  bool touched = false;
+  std::int64_t steps_in_contact = 0;
+  for (std::int64_t n = 0; n < max_steps; ++n) {
+    step(sim);
+    const Scene& s = sim.scene;
+    const bool touching = wall ? s.walls[0].contacts > 0 : (!s.pairs.empty() && s.pairs[0].state.active);
+    if (touching) {
+      touched = true;
+      ++steps_in_contact;
+      const double Un = wall ? s.wall_pair_extra[0].Un : s.pair_extra[0].Un;
+      const double F = wall ? s.walls[0].force.norm() : s.pairs[0].state.Fn;
+      out.overlap = std::max(out.overlap, Un);
+      out.force = std::max(out.force, F);
+    } else if (touched) {
+      break;
+    }
+  }
+  out.duration = double(steps_in_contact) * sim.scene.dt;
+  out.sim = std::move(sim);
+  return out;
+}
+
+}  // namespace
+
+// Test 1: two identical spheres, R = 10 mm, meet head-on at 10 m/s each, elastic (no dashpot).
+// Reference: Hertz's closed form, which the paper's Table 3 lists (glass 274.1 um, 10697 N,
+// 40.3 us; limestone 368.3 um, 7108 N, 54.2 us). Criterion, set before the run: within 0.5%
+// (the four printed digits, and a contact time resolved in 2000 steps: one step is 0.05%).
+TEST(ChungOoi, Test1ElasticNormalImpactOfTwoSpheres) {
+  struct Case { Material m; double overlap, force, duration; };
+  for (const Case& c : {Case{kGlass, 274.1e-6, 10697.0, 40.3e-6}, Case{kLimestone, 368.3e-6, 7108.0, 54.2e-6}}) {
+    const double R = 0.010, v = 10.0;
+    const double E_star = c.m.E / (2.0 * (1.0 - c.m.nu * c.m.nu));
+    const double m = c.m.rho * 4.0 / 3.0 * std::numbers::pi * R * R * R;
+    const HertzImpact h = hertz_impact(E_star, R / 2.0, m / 2.0, 2.0 * v);
+    const SceneSpec spec = impact_scene(material(c.m, 0.35), {ball({0, 0, 0}, R, {v, 0, 0}), ball({2 * R, 0, 0}, R, {-v, 0, 0})},
+                                        h.duration / 2000.0);
+    const Seen seen = run_impact(build_simulation(spec), false, 10000);
+    const std::string name = std::string("test 1, ") + c.m.name;
+    report(name + ": largest overlap (m)", c.overlap, seen.overlap, 5e-3);
+    report(name + ": largest force (N)", c.force, seen.force, 5e-3);
+    report(name + ": contact duration (s)", c.duration, seen.duration, 5e-3);
+    EXPECT_NEAR(seen.overlap / c.overlap, 1.0, 5e-3) << name;
+    EXPECT_NEAR(seen.force / c.force, 1.0, 5e-3) << name;
+    EXPECT_NEAR(seen.duration / c.duration, 1.0, 5e-3) << name;
+    // Elastic: the balls leave with their speed (the ledger's residual is what is left of it).
+    EXPECT_NEAR(seen.sim.scene.v[1].x() / v, 1.0, 1e-6) << name << ": rebound speed (no dashpot, no slip: only the "
+                                                          "O(dt^2) error of the nonlinear spring's trapezoid)";
+  }
+}
+
+// Test 2: a sphere, R = 0.1 m, hits a rigid plane at 0.2 m/s, elastic. Reference: the paper's
+// Table 3 for the Al alloy (49.7 um, 11370 N, 731.6 us) and the Mg alloy force (7233 N, the
+// value digitised by the Kratos DEM benchmarks); Hertz's closed form for the Mg alloy's overlap
+// and duration. Criterion: within 0.5%, as test 1.
+TEST(ChungOoi, Test2ElasticNormalImpactOnARigidPlane) {
+  struct Case { Material m; double overlap, force, duration; };
+  const double R = 0.1, v = 0.2;
+  const double m_mg = kMgAlloy.rho * 4.0 / 3.0 * std::numbers::pi * R * R * R;
+  const HertzImpact mg = hertz_impact(kMgAlloy.E / (1.0 - kMgAlloy.nu * kMgAlloy.nu), R, m_mg, v);
+  for (const Case& c : {Case{kAlAlloy2, 49.7e-6, 11370.0, 731.6e-6}, Case{kMgAlloy, mg.overlap, 7233.0, mg.duration}}) {
+    SceneSpec spec = impact_scene(material(c.m, 0.0), {ball({0, 0, R}, R, {0, 0, -v})}, c.duration / 2000.0);
+    spec.walls = {rigid_floor(0.0, std::nullopt)};
+    const Seen seen = run_impact(build_simulation(spec), true, 10000);
+    const std::string name = std::string("test 2, ") + c.m.name;
+    report(name + ": largest overlap (m)", c.overlap, seen.overlap, 5e-3);
+    report(name + ": largest force (N)", c.force, seen.force, 5e-3);
+    report(name + ": contact duration (s)", c.duration, seen.duration, 5e-3);
+    EXPECT_NEAR(seen.overlap / c.overlap, 1.0, 5e-3) << name;
+    EXPECT_NEAR(seen.force / c.force, 1.0, 5e-3) << name;
+    EXPECT_NEAR(seen.duration / c.duration, 1.0, 5e-3) << name;
+  }
+}
+
+// Test 3: a sphere, R = 2.5 mm, hits a rigid plane at 3.9 m/s with an input coefficient of
+// restitution e. Reference: the rebound speed ratio equals e. The Hertz-Mindlin dashpot of
+// Tsuji et al. (MODEL (62)) is the commonly used approximation of that; criterion, set before
+// the run: |e_out - e| <= 0.03 for e from 0.2 to 1, the dashpot allowed to pull (as in the
+// relation's derivation).
+TEST(ChungOoi, Test3NormalImpactWithARestitutionCoefficient) {
+  for (const Material& m : {kAlOxide, kCastIron})
+    for (double e : {0.2, 0.4, 0.6, 0.8, 1.0}) {
+      const double R = 0.0025, v = 3.9;
+      const double mass = m.rho * 4.0 / 3.0 * std::numbers::pi * R * R * R;
+      const HertzImpact h = hertz_impact(m.E / (1.0 - m.nu * m.nu), R, mass, v);
+      SceneSpec spec = impact_scene(material(m, 0.0, e), {ball({0, 0, R}, R, {0, 0, -v})}, h.duration / 2000.0);
+      spec.walls = {rigid_floor(0.0, std::nullopt)};
+      const Seen seen = run_impact(build_simulation(spec), true, 20000);
+      const double e_out = seen.sim.scene.v[0].z() / v;
+      report(std::string("test 3, ") + m.name + ": rebound ratio at e = " + std::to_string(e).substr(0, 3), e, e_out,
+             0.03, false);
+      EXPECT_NEAR(e_out, e, 0.03) << m.name << " e = " << e;
+    }
+}
+
+// Test 4: a sphere, R = 2.5 mm, hits a rigid plane at 3.9 m/s, incident angle theta from the
+// normal, mu = 0.092, e = 0.98. Reference: in gross sliding (tan theta > 3.5 mu (1 + e)) the
+// impulse of Coulomb friction gives the tangential ratio e_t = 1 - mu (1 + e) / tan theta and
+// the spin w' = 5/2 mu (1 + e) v_n / R, with e the normal ratio the run itself shows (the
+// paper's curves follow these above 35 degrees). Criterion, set before the run: within 1% at
+// 45 to 85 degrees (the Mindlin spring's short stick at the start of each contact is what
+// the impulse picture leaves out).
+TEST(ChungOoi, Test4ObliqueImpactInGrossSliding) {
+  for (const Material& m : {kAlOxide, kAlAlloy})
+    for (double deg : {45.0, 55.0, 65.0, 75.0, 85.0}) {
+      const double R = 0.0025, v = 3.9, mu = 0.092, theta = deg * std::numbers::pi / 180.0;
+      const double vt = v * std::sin(theta), vn = v * std::cos(theta);
+      const double mass = m.rho * 4.0 / 3.0 * std::numbers::pi * R * R * R;
+      const HertzImpact h = hertz_impact(m.E / (1.0 - m.nu * m.nu), R, mass, vn);
+      SceneSpec spec = impact_scene(material(m, mu, 0.98), {ball({0, 0, R}, R, {vt, 0, -vn})}, h.duration / 2000.0);
+      spec.walls = {rigid_floor(mu, std::nullopt)};
+      const Seen seen = run_impact(build_simulation(spec), true, 20000);
+      const Vec3& v1 = seen.sim.scene.v[0];
+      const Vec3& w1 = seen.sim.scene.w[0];
+      const double e = v1.z() / vn;
+      const double et_expected = 1.0 - mu * (1.0 + e) / std::tan(theta);
+      const double w_expected = 2.5 * mu * (1.0 + e) * vn / R;
+      const std::string name = std::string("test 4, ") + m.name + " at " + std::to_string(int(deg)) + " deg";
+      report(name + ": tangential ratio v_t'/v_t", et_expected, v1.x() / vt, 1e-2);
+      report(name + ": spin (rad/s)", w_expected, w1.y(), 1e-2);
+      EXPECT_NEAR(v1.x() / vt / et_expected, 1.0, 1e-2) << name;
+      EXPECT_NEAR(w1.y() / w_expected, 1.0, 1e-2) << name;
+    }
+}
+
+// Test 7: two identical spheres, R = 0.1 m, meet head-on at 0.2 m/s each, spinning at +w and -w
+// about the same axis, so that their surfaces at the contact move together: mu = 0.4, e = 0.5.
+// Reference (by symmetry): no tangential velocity after the impact, and the spins unchanged.
+// Criterion: both to 1e-12 of the initial surface speed (there is no relative slip at all, so
+// only rounding may show).
+TEST(ChungOoi, Test7TwoSpinningSpheresWithoutRelativeSlip) {
+  for (double w : {0.175, 2.0, 22.9}) {
+    const double R = 0.1, v = 0.2;
+    const double mass = kAlAlloy.rho * 4.0 / 3.0 * std::numbers::pi * R * R * R;
+    const HertzImpact h = hertz_impact(kAlAlloy.E / (2.0 * (1.0 - kAlAlloy.nu * kAlAlloy.nu)), R / 2, mass / 2, 2 * v);
+    const SceneSpec spec = impact_scene(material(kAlAlloy, 0.4, 0.5),
+                                        {ball({0, 0, 0}, R, {v, 0, 0}, {0, 0, w}), ball({2 * R, 0, 0}, R, {-v, 0, 0}, {0, 0, -w})},
+                                        h.duration / 2000.0);
+    const Seen seen = run_impact(build_simulation(spec), false, 20000);
+    const Scene& s = seen.sim.scene;
+    const std::string name = "test 7 at w = " + std::to_string(w);
+    report(name + ": tangential velocity (m/s)", 0.0, s.v[0].y(), 1e-12 * w * R, false);
+    report(name + ": spin (rad/s)", w, s.w[0].z(), 1e-12);
+    EXPECT_NEAR(s.v[0].y(), 0.0, 1e-12 * w * R) << name;
+    EXPECT_NEAR(s.v[1].y(), 0.0, 1e-12 * w * R) << name;
+    EXPECT_NEAR(s.w[0].z() / w, 1.0, 1e-12) << name;
+    EXPECT_NEAR(s.w[1].z() / -w, 1.0, 1e-12) << name;
+    EXPECT_LT(s.v[1].x(), 0.9 * v) << name << ": the dashpot took energy (e = 0.5)";
+  }
+}
