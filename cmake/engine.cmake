@@ -21,6 +21,7 @@ target_link_libraries(crumble_engine PUBLIC crumble_core crumble_bond crumble_br
 
 if(CRUMBLE_TESTS)
   crumble_test(test_contact_linear SOURCES tests/property/test_contact_linear.cpp LIBS crumble_core)
+  crumble_test(test_contact_law SOURCES tests/property/test_contact_law.cpp LIBS crumble_core)
   crumble_test(test_leapfrog SOURCES tests/property/test_leapfrog.cpp LIBS crumble_core)
 endif()
 

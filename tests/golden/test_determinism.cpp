@@ -109,3 +109,20 @@ TEST(Determinism, EveryKernelSetGivesTheSameBits) {
     EXPECT_EQ(std::memcmp(terms[0], terms[1], sizeof(terms[0])), 0) << instruction_set_name(sets[r]);
   }
 }
+
+// A scene with contact laws (here restitution 1: linear springs, no dashpot) runs the pairs
+// one at a time through physics/contact_law.hpp instead of the lane passes; with the linear
+// law and no dashpots that gives the same bits, walls and friction included.
+TEST(Determinism, ContactLawPassesGiveTheLinearKernelsBits) {
+  const SceneSpec lanes = gas_in_box(4, 5e-4, 0.2, 0.5, 0.7, 5e-8, 3000);
+  SceneSpec laws = lanes;
+  laws.materials[0].restitution = 1.0;
+  const Simulation a = run(lanes, 3000), b = run(laws, 3000);
+  ASSERT_TRUE(a.scene.contact_laws.empty());
+  ASSERT_FALSE(b.scene.contact_laws.empty());
+  EXPECT_EQ(state_hash(a.scene), state_hash(b.scene));
+  EXPECT_EQ(a.ledger.friction, b.ledger.friction);
+  EXPECT_EQ(a.ledger.contact_released, b.ledger.contact_released);
+  EXPECT_EQ(b.ledger.viscous, 0.0);
+  EXPECT_GT(a.ledger.friction, 0.0);  // the run had sliding contacts
+}

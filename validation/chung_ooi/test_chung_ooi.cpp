@@ -192,8 +192,15 @@ TEST(ChungOoi, Test3NormalImpactWithARestitutionCoefficient) {
       const HertzImpact h = hertz_impact(m.E / (1.0 - m.nu * m.nu), R, mass, v);
       SceneSpec spec = impact_scene(material(m, 0.0, e), {ball({0, 0, R}, R, {0, 0, -v})}, h.duration / 2000.0);
       spec.walls = {rigid_floor(0.0, std::nullopt)};
-      const Seen seen = run_impact(build_simulation(spec), true, 20000);
+      Seen seen = run_impact(build_simulation(spec), true, 20000);
       const double e_out = seen.sim.scene.v[0].z() / v;
+      // The ledger closes: the dashpots' work (MODEL (63)) is what the rebound lost, the
+      // residual below 1e-5 of the impact energy (the trapezoid of a nonlinear spring and
+      // dashpot over 2000 steps: O(dt^2) per contact).
+      refresh_stored_energy(seen.sim);
+      const double E0 = 0.5 * mass * v * v;
+      EXPECT_NEAR(seen.sim.ledger.viscous, E0 * (1.0 - e_out * e_out), 1e-5 * E0) << m.name << " e = " << e;
+      EXPECT_LT(std::abs(seen.sim.ledger.residual()), 1e-5 * E0) << m.name << " e = " << e;
       report(std::string("test 3, ") + m.name + ": rebound ratio at e = " + std::to_string(e).substr(0, 3), e, e_out,
              0.03, false);
       EXPECT_NEAR(e_out, e, 0.03) << m.name << " e = " << e;
