@@ -36,6 +36,7 @@ set(CRUMBLE_PUBLIC_HEADERS
   core/contact_frame.hpp
   core/lanes.hpp
   core/pair_kinematics.hpp
+  core/portable_log.hpp
   core/vec.hpp
   energy/energy_ledger.hpp
   engine/divergence.hpp
@@ -47,8 +48,11 @@ set(CRUMBLE_PUBLIC_HEADERS
   io/scene_toml.hpp
   neighbors/neighbor_grid.hpp
   physics/bond_parallel.hpp
-  physics/coulomb_slip.hpp
+  physics/contact_hertz_mindlin.hpp
+  physics/contact_law.hpp
   physics/contact_linear.hpp
+  physics/coulomb_slip.hpp
+  physics/dashpot.hpp
   protocol/measure.hpp
   protocol/stages.hpp)
 foreach(header IN LISTS CRUMBLE_PUBLIC_HEADERS)
@@ -89,6 +93,7 @@ install(FILES
   scenes/bonded_pair_tension.toml
   scenes/paper_triaxial.toml
   scenes/small_triaxial.toml
+  scenes/hertz_wall_impact.toml
   scenes/two_ball_impact.toml
   DESTINATION ${CMAKE_INSTALL_DATADIR}/crumble/scenes)
 install(FILES viz/README.md DESTINATION ${CMAKE_INSTALL_DATADIR}/crumble/viz)

@@ -1,6 +1,6 @@
 // The natural logarithm from +, -, *, / and frexp only, so that it gives the same bits on every
 // x86-64 CPU (glibc's log picks CPU-specific code paths). Used where a scene's input passes
-// through a logarithm (a coefficient of restitution to a damping ratio, MODEL (22)).
+// through a logarithm (a coefficient of restitution to a damping ratio, MODEL (61)).
 #pragma once
 #include <cmath>
 #include <limits>

@@ -12,7 +12,7 @@
 namespace crumble {
 
 struct HertzMindlinParams {
-  double E_star;  // Pa, 1/E* = (1 - nu_i^2)/E_i + (1 - nu_j^2)/E_j (MODEL (21))
+  double E_star;  // Pa, 1/E* = (1 - nu_i^2)/E_i + (1 - nu_j^2)/E_j (MODEL (58))
   double G_star;  // Pa, 1/G* = (2 - nu_i)/G_i + (2 - nu_j)/G_j, G = E / (2 (1 + nu))
 };
 
@@ -26,7 +26,7 @@ inline double effective_shear_modulus(double E_i, double nu_i, double E_j, doubl
 // R* = R_i R_j / (R_i + R_j), m; a plane counts as R_j = inf (R* = R_i).
 inline double effective_radius(double R_i, double R_j) { return R_i * R_j / (R_i + R_j); }
 
-// The contact of overlap Un (m) between bodies of effective radius R* (m), MODEL (21):
+// The contact of overlap Un (m) between bodies of effective radius R* (m), MODEL (58):
 //   a = sqrt(R* Un)               contact radius, m
 //   Fn = 4/3 E* a Un              normal force, N  (= 4/3 E* sqrt(R*) Un^{3/2})
 //   S_n = dFn/dUn = 2 E* a        tangent normal stiffness, N/m

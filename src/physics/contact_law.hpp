@@ -19,7 +19,7 @@ enum class ContactModel : std::uint8_t { linear, hertz_mindlin };
 struct ContactLaw {
   ContactModel model = ContactModel::linear;
   HertzMindlinParams hertz{};  // Pa, for hertz_mindlin
-  double zeta = 0.0;           // damping ratio of the dashpots (MODEL (62)), 0: none
+  double zeta = 0.0;           // damping ratio of the dashpots (MODEL (61)), 0: none
   bool no_tension = false;     // keep the total normal force >= 0
 };
 
@@ -47,7 +47,7 @@ inline Vec3 update_contact(const ContactLaw& law, const LinearContactParams& p, 
                            const Vec3& V, double twist, double dt, double R_star, double m_star,
                            ContactTerms& E) {
   const bool hertz = law.model == ContactModel::hertz_mindlin;
-  double Fn = p.Kn * Un, S_n = p.Kn, k_t = p.Ks;  // MODEL (15) or (58)
+  double Fn = p.Kn * Un, S_n = p.Kn, k_t = p.Ks;  // MODEL (12) or (58)
   if (hertz) {
     const HertzMindlinStiffness h = hertz_mindlin(law.hertz, R_star, Un);
     Fn = h.Fn; S_n = h.S_n; k_t = h.k_t;

@@ -32,7 +32,7 @@ struct ContactState {
 // The force law alone, over lanes (core/lanes.hpp: T = double for one contact, Lane2 or Lane4
 // for several).
 // Un: overlap (> 0); dUs: shear displacement increment of j relative to i in the new plane (m);
-// Fs_rot: the stored shear force already carried onto the new plane. Fn = Kn Un (MODEL (15)),
+// Fs_rot: the stored shear force already carried onto the new plane. Fn = Kn Un (MODEL (12)),
 // the shear spring and its slip as physics/coulomb_slip.hpp.
 template <class T>
 struct LinearLaw {

@@ -1,4 +1,4 @@
-// The shear spring of a contact and its Coulomb limit (MODEL (16)-(19)), shared by the linear
+// The shear spring of a contact and its Coulomb limit (MODEL (17)-(19)), shared by the linear
 // and the Hertz-Mindlin laws: the stored shear force, already carried onto the new plane, takes
 // the increment -k_s dUs and is cut back to the sliding limit mu Fn.
 //

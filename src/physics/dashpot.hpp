@@ -1,6 +1,6 @@
 // Viscous damping of a contact (MODEL section 2c): a normal and a shear dashpot in parallel with
 // the springs, set from a coefficient of restitution e, beside (or instead of) local damping.
-//   zeta = -ln e / sqrt(ln^2 e + pi^2)                               damping ratio (MODEL (22))
+//   zeta = -ln e / sqrt(ln^2 e + pi^2)                               damping ratio (MODEL (61))
 //   linear law:        c = 2 zeta sqrt(m* k)          k = Kn (normal), Ks (shear)
 //   Hertz-Mindlin:     c = 2 sqrt(5/6) zeta sqrt(m* S)  S = S_n = 2 E* a, k_t = 8 G* a
 // (the second as Tsuji, Tanaka and Ishida 1992 and EDEM/LIGGGHTS write it; m* = m_i m_j /
