@@ -7,7 +7,16 @@
 
 namespace crumble::test {
 
-inline MaterialSpec glass(double friction) { return {"glass", 2600.0, 4.0e6, 4.0e6, friction}; }
+// A linear material of density 2600 kg/m^3 and ball stiffnesses 4e6 N/m.
+inline MaterialSpec linear_material(const char* name, double friction) {
+  MaterialSpec m;
+  m.name = name;
+  m.density = 2600.0;
+  m.kn = m.ks = 4.0e6;
+  m.friction = friction;
+  return m;
+}
+inline MaterialSpec glass(double friction) { return linear_material("glass", friction); }
 
 inline BallSpec ball(const Array3& x, double r, const Array3& v = {0, 0, 0}) {
   BallSpec b;
@@ -86,7 +95,7 @@ inline SceneSpec small_specimen_spec(int n, double edge, bool breakable, std::ui
   SceneSpec s;
   s.path = "<small specimen>";
   s.run.seed = seed;
-  s.materials.push_back({"ball", 2600.0, 4e6, 4e6, 0.5});
+  s.materials.push_back(linear_material("ball", 0.5));
   s.bond_materials.push_back({"pb", 4e12, 4e12, 1e8, 1e8, 0.5, breakable});
   SpecimenSpec sp;
   sp.box = {edge, edge, edge};

@@ -102,7 +102,12 @@ Simulation dense_pack(int n, double press_fraction) {
   spec.path = "<dense pack>";
   spec.run.dt_safety = 0.8;
   spec.run.local_damping = 0.7;
-  spec.materials.push_back({"ball", 2600.0, 4e6, 4e6, 0.5});
+  MaterialSpec ball;
+  ball.name = "ball";
+  ball.density = 2600.0;
+  ball.kn = ball.ks = 4e6;
+  ball.friction = 0.5;
+  spec.materials.push_back(ball);
   std::mt19937_64 rng(1);
   // Lattice spacing 1.8 r_max with radii 0.8-1.0 r_max: about half the neighbours start in
   // contact, so the pack is dense from the first step.
