@@ -16,6 +16,13 @@ using namespace crumble::test;
 
 namespace {
 
+// A linear material of ball stiffnesses 1 N/m: so soft that any motion overlaps deeply.
+MaterialSpec soft_material() {
+  MaterialSpec m = test::linear_material("soft", 0.0);
+  m.kn = m.ks = 1.0;
+  return m;
+}
+
 // The step at which a scene diverges (and why), running at most `steps` steps.
 struct Trip {
   bool fired = false;
@@ -205,7 +212,7 @@ TEST(DivergenceEngine, DeepBallOverlap) {
   spec.path = "<soft impact>";
   spec.run.dt = 1e-6;
   spec.run.local_damping = 0.0;
-  spec.materials.push_back({"soft", 2600.0, 1.0, 1.0, 0.0});
+  spec.materials.push_back(soft_material());
   const double v = 0.1 * kR / 1e-6;
   spec.balls.push_back(ball({0, 0, 0}, kR, {v, 0, 0}));
   spec.balls.push_back(ball({2.1 * kR, 0, 0}, kR, {-v, 0, 0}));
@@ -240,7 +247,7 @@ TEST(DivergenceEngine, OverlapLimitFollowsTheStart) {
   spec.path = "<pressed pair>";
   spec.run.dt = 1e-6;
   spec.run.local_damping = 0.0;
-  spec.materials.push_back({"soft", 2600.0, 1.0, 1.0, 0.0});
+  spec.materials.push_back(soft_material());
   const double v = 0.025 * kR / 1e-6;
   spec.balls.push_back(ball({0, 0, 0}, kR, {v, 0, 0}));
   spec.balls.push_back(ball({1.2 * kR, 0, 0}, kR, {-v, 0, 0}));
