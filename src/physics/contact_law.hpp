@@ -4,6 +4,7 @@
 // with a linear law and no dashpots this step does the same operations, so both give the same
 // bits (tests/property/test_contact_law.cpp).
 #pragma once
+#include <algorithm>
 #include <cstdint>
 
 #include "physics/contact_hertz_mindlin.hpp"
@@ -63,14 +64,20 @@ inline Vec3 update_contact(const ContactLaw& law, const LinearContactParams& p, 
     const double c_n = hertz ? hertz_dashpot(law.zeta, m_star, S_n) : linear_dashpot(law.zeta, m_star, S_n);
     Fdn = normal_dashpot_force(c_n, Vn, Fn, law.no_tension);
   }
-  const double limit = dashpots ? p.mu * (Fn + Fdn) : p.mu * Fn;  // Coulomb on the total normal force
+  // Coulomb on the total normal force; a dashpot pulling harder than the spring pushes leaves
+  // no friction (a negative limit would turn the shear force round).
+  const double limit = dashpots ? p.mu * std::max(0.0, Fn + Fdn) : p.mu * Fn;
   const CoulombShear<double> shear = coulomb_shear(k_t, limit, V3<double>(dUs), V3<double>(held.Fs));
   Vec3 F = Fn * n + shear.Fs.vec();
   Vec3 Fds = Vec3::Zero();
   if (dashpots) {
     if (!shear.slips) {
+      // The shear dashpot, cut to what the Coulomb limit leaves beside the spring, so that
+      // |Fs + F_ds| <= mu max(0, Fn + F_dn) always (MODEL (63)).
       const double c_s = hertz ? hertz_dashpot(law.zeta, m_star, k_t) : linear_dashpot(law.zeta, m_star, k_t);
       Fds = -c_s * (dUs / dt);
+      const double room = limit - shear.Fs.vec().norm(), F = Fds.norm();
+      if (F > room) Fds *= room > 0.0 ? room / F : 0.0;
     }
     // MODEL (63): the trapezoidal work of the dashpots over [n-1, n], the last step's shear
     // dashpot carried onto the new plane as the spring is.

@@ -186,6 +186,22 @@ RC_GTEST_PROP(ContactLaw, HertzMindlinNeverCreatesEnergy, ()) {
   }
 }
 
+// Coulomb's limit holds for the whole tangential force, dashpot included: |F_t| <= mu F_n of
+// the force on j (to 1e-12 of |F|, the rounding of its split into normal and tangential parts),
+// and no tangential force at all where the dashpot pulls harder than the spring pushes.
+RC_GTEST_PROP(ContactLaw, TheTangentialForceStaysWithinCoulombsLimit, ()) {
+  const Case c = *hertz_case(true);
+  ContactState s;
+  ContactExtra x;
+  for (int n = 0; n < 3; ++n) {
+    const Step r = law_step(c, s, x, 1e-7);
+    const Vec3 nrm = s.n;
+    const double Fn = r.Fj.dot(nrm);
+    const double Ft = (r.Fj - Fn * nrm).norm();
+    RC_ASSERT(Ft <= c.p.mu * std::max(0.0, Fn) + 1e-12 * r.Fj.norm() + 1e-300);
+  }
+}
+
 // The dashpots with no tension never pull: the total normal force stays >= 0; without the
 // option the dashpot is the plain -c_n Vn.
 RC_GTEST_PROP(ContactLaw, NoTensionDashpotNeverPulls, ()) {

@@ -35,7 +35,8 @@ void report(const std::string& quantity, double expected, double observed, doubl
               expected, observed, relative ? "rel." : "abs.", err, tol);
 }
 
-MaterialSpec material(const Material& m, double friction, std::optional<double> e = std::nullopt) {
+MaterialSpec material(const Material& m, double friction, std::optional<double> e = std::nullopt,
+                      bool no_tension = false) {
   MaterialSpec s;
   s.name = "m";
   s.density = m.rho;
@@ -44,6 +45,7 @@ MaterialSpec material(const Material& m, double friction, std::optional<double> 
   s.poisson_ratio = m.nu;
   s.friction = friction;
   s.restitution = e;
+  s.no_tension = no_tension;
   return s;
 }
 
@@ -208,7 +210,7 @@ TEST(ChungOoi, Test3NormalImpactWithARestitutionCoefficient) {
 }
 
 // Test 4: a sphere, R = 2.5 mm, hits a rigid plane at 3.9 m/s, incident angle theta from the
-// normal, mu = 0.092, e = 0.98. Reference: in gross sliding (tan theta > 3.5 mu (1 + e)) the
+// normal, mu = 0.092, e = 0.98, the dashpot without tension (as test 6). Reference: in gross sliding (tan theta > 3.5 mu (1 + e)) the
 // impulse of Coulomb friction gives the tangential ratio e_t = 1 - mu (1 + e) / tan theta and
 // the spin w' = 5/2 mu (1 + e) v_n / R, with e the normal ratio the run itself shows (the
 // paper's curves follow these above 35 degrees). Criterion, set before the run: within 1% at
@@ -221,7 +223,7 @@ TEST(ChungOoi, Test4ObliqueImpactInGrossSliding) {
       const double vt = v * std::sin(theta), vn = v * std::cos(theta);
       const double mass = m.rho * 4.0 / 3.0 * std::numbers::pi * R * R * R;
       const HertzImpact h = hertz_impact(m.E / (1.0 - m.nu * m.nu), R, mass, vn);
-      SceneSpec spec = impact_scene(material(m, mu, 0.98), {ball({0, 0, R}, R, {vt, 0, -vn})}, h.duration / 2000.0);
+      SceneSpec spec = impact_scene(material(m, mu, 0.98, true), {ball({0, 0, R}, R, {vt, 0, -vn})}, h.duration / 2000.0);
       spec.walls = {rigid_floor(mu, std::nullopt)};
       const Seen seen = run_impact(build_simulation(spec), true, 20000);
       const Vec3& v1 = seen.sim.scene.v[0];
@@ -260,5 +262,33 @@ TEST(ChungOoi, Test7TwoSpinningSpheresWithoutRelativeSlip) {
     EXPECT_NEAR(s.w[0].z() / w, 1.0, 1e-12) << name;
     EXPECT_NEAR(s.w[1].z() / -w, 1.0, 1e-12) << name;
     EXPECT_LT(s.v[1].x(), 0.9 * v) << name << ": the dashpot took energy (e = 0.5)";
+  }
+}
+
+// Test 6: a sphere, R = 0.1 m, Al alloy, hits a rigid plane at v_n = 0.2 m/s without tangential
+// velocity, spinning at w so that its surface moves at V_s = R w = v_n tan(theta); mu = 0.4,
+// e = 0.5, the dashpot without tension (as the DEM codes of the paper: the impulse picture
+// takes Coulomb's limit on the net normal impulse). Reference: in gross sliding (x = 3.5 mu (1 + e) v_n / V_s < 1) the contact point's
+// tangential ratio is beta = -V_s'/V_s = x - 1 (e: the run's normal ratio), as the paper's
+// curves for both materials above tan(theta) = 2.1. Criterion, set before the run: beta within
+// 0.01 at 70 to 85 degrees.
+TEST(ChungOoi, Test6SpinningSphereOnARigidPlaneInGrossSliding) {
+  for (double deg : {70.0, 75.0, 80.0, 85.0}) {
+    const double R = 0.1, vn = 0.2, mu = 0.4, tan_theta = std::tan(deg * std::numbers::pi / 180.0);
+    const double w = vn * tan_theta / R;
+    const double mass = kAlAlloy.rho * 4.0 / 3.0 * std::numbers::pi * R * R * R;
+    const HertzImpact h = hertz_impact(kAlAlloy.E / (1.0 - kAlAlloy.nu * kAlAlloy.nu), R, mass, vn);
+    SceneSpec spec = impact_scene(material(kAlAlloy, mu, 0.5, true), {ball({0, 0, R}, R, {0, 0, -vn}, {0, w, 0})},
+                                  h.duration / 2000.0);
+    spec.walls = {rigid_floor(mu, std::nullopt)};
+    const Seen seen = run_impact(build_simulation(spec), true, 20000);
+    const Vec3& v1 = seen.sim.scene.v[0];
+    const Vec3& w1 = seen.sim.scene.w[0];
+    const double e = v1.z() / vn;
+    const double Vs = -R * w, Vs_after = v1.x() - R * w1.y();  // contact point, x (arm -R z)
+    const double beta_expected = 3.5 * mu * (1.0 + e) * vn / (R * w) - 1.0;
+    const std::string name = "test 6 at " + std::to_string(int(deg)) + " deg";
+    report(name + ": beta = -V_s'/V_s", beta_expected, -Vs_after / Vs, 0.01, false);
+    EXPECT_NEAR(-Vs_after / Vs, beta_expected, 0.01) << name;
   }
 }
