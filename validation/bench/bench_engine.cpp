@@ -10,6 +10,12 @@
 //       box edge before timing: a dense compressed pack.
 //   bench_engine scaling [steps=200] [repeats=3]
 //       the pack at n = 10, 20, 31, 46 (1,000, 8,000, 29,791, 97,336 balls).
+//   bench_engine state SCENE FILE [steps=400] [repeats=3] [key=value ...]
+//       a saved state (a prepared specimen of `crumble run --prepare`, or a run's
+//       checkpoint.bin) continued through the scene's stages as `crumble run --from` (or
+//       `--resume`) does, stage driver and history rows included, no files written; the
+//       key=value pairs are the run's --set overrides (a prepared state is checked against
+//       them). E.g. the compressed paper specimen while it is sheared.
 //   bench_engine peak
 //       the core's measured peak for the kernels' instruction sets (no FMA under
 //       -ffp-contract=off): independent two-wide SSE2 and four-wide AVX adds and multiplies,
@@ -26,6 +32,8 @@
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <memory>
 #include <random>
 #include <string>
@@ -33,6 +41,8 @@
 
 #include "core/lanes_avx.hpp"
 #include "engine/scene_build.hpp"
+#include "io/checkpoint.hpp"
+#include "io/prepared.hpp"
 #include "io/scene_toml.hpp"
 #include "protocol/measure.hpp"
 #ifdef CRUMBLE_HAVE_VTK
@@ -169,6 +179,52 @@ double peak_flops_per_ns() {
 [[gnu::flatten]] double peak_sse2() { return peak_flops_per_ns<Lane2>(); }
 [[CRUMBLE_AVX, gnu::flatten]] double peak_avx() { return peak_flops_per_ns<Lane4>(); }
 
+// Continues a saved state through the scene's stages (`crumble run --from FILE` for a
+// prepared specimen, `--resume` for a checkpoint) and times repeats x steps of it, the stage
+// driver included; stops after them (or where the stages end).
+void time_saved_state(const std::string& scene, const std::string& file, int steps, int repeats,
+                      const std::vector<std::string>& sets) {
+  const SceneSpec spec = read_scene(scene, sets);
+  std::ifstream in(file, std::ios::binary);
+  if (!in) {
+    std::fprintf(stderr, "bench_engine: cannot read %s\n", file.c_str());
+    std::exit(2);
+  }
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  Checkpoint c = parse_checkpoint(bytes.str(), file);
+  if (c.extras.prepared) c = read_prepared_file(file, spec);  // checked against the --set keys
+  Simulation sim = std::move(c.sim);
+  sim.ledger.on = spec.output.energy;
+  describe(sim);
+  std::printf("from step %lld, stage %zu\n", (long long)sim.scene.step, c.progress.stage);
+  const double per = 1e9 / (double(steps) * double(sim.scene.size()));
+  std::vector<double> wall, cpu;
+  struct Done {};
+  int k = 0;
+  auto w0 = std::chrono::steady_clock::now();
+  double c0 = cpu_seconds();
+  RunHooks hooks;
+  hooks.checkpoint = [&](const Simulation&, const RunProgress&, bool, double) {
+    if (++k < steps) return;
+    cpu.push_back((cpu_seconds() - c0) * per);
+    wall.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count() * per);
+    std::printf("state repeat %zu: %.1f ns per ball-step wall, %.1f cpu\n", cpu.size() - 1, wall.back(), cpu.back());
+    if (int(cpu.size()) == repeats) throw Done{};
+    k = 0;
+    w0 = std::chrono::steady_clock::now();
+    c0 = cpu_seconds();
+  };
+  try {
+    run_stages(sim, spec, hooks, std::move(c.progress));
+    std::printf("the stages ended first\n");
+  } catch (const Done&) {
+  }
+  if (cpu.empty()) return;
+  std::printf("median %.1f ns per ball-step wall, %.1f cpu (%zu repeats of %d steps), state hash %016llx\n",
+              median(wall), median(cpu), cpu.size(), steps, (unsigned long long)state_hash(sim.scene));
+}
+
 int arg_int(int argc, char** argv, int k, int def) { return argc > k ? std::atoi(argv[k]) : def; }
 
 // Describes the scene, times it and prints the medians.
@@ -217,6 +273,9 @@ int main(int argc, char** argv) {
     }
     std::printf("| N | ns per ball-step, wall | cpu |\n|---|---|---|\n");
     for (const auto& [N, t] : rows) std::printf("| %zu | %.1f | %.1f |\n", N, t.wall_ns, t.cpu_ns);
+  } else if (mode == "state" && argc > 3) {
+    const int steps = arg_int(argc, argv, 4, 400), repeats = arg_int(argc, argv, 5, 3);
+    time_saved_state(argv[2], argv[3], steps, repeats, std::vector<std::string>(argv + std::min(argc, 6), argv + argc));
   } else if (mode == "peak") {
     std::printf("peak: %.2f flops per ns of CPU (two-wide SSE2 adds and multiplies)\n", peak_sse2());
     if (cpu_has_avx()) std::printf("peak: %.2f flops per ns of CPU (four-wide AVX adds and multiplies)\n", peak_avx());
@@ -225,6 +284,7 @@ int main(int argc, char** argv) {
                          "       bench_engine scene FILE [steps] [repeats] [frames_every]\n"
                          "       bench_engine pack [n] [steps] [repeats] [press] [frames_every]\n"
                          "       bench_engine scaling [steps] [repeats]\n"
+                         "       bench_engine state SCENE FILE [steps] [repeats] [key=value ...]\n"
                          "       bench_engine peak\n");
     return 2;
   }
