@@ -14,9 +14,9 @@
 #include "core/lanes.hpp"
 
 #define CRUMBLE_AVX gnu::target("avx")
-// The same four-lane code for CPUs with AVX-512VL: EVEX encodings give the kernels 32 vector
-// registers instead of 16 (fewer spills; measured 6% faster on the bonded peer scene). Same
-// instructions' arithmetic (no FMA, no approximate reciprocals), so the same bits.
+// The target of the eight-lane kernels (core/lanes_avx512.hpp) for CPUs with AVX-512F and VL:
+// 512-bit registers, 32 of them. The same IEEE arithmetic (no FMA under -ffp-contract=off, no
+// approximate reciprocals), so the same bits.
 #define CRUMBLE_AVX512 gnu::target("avx,avx512f,avx512vl")
 
 namespace crumble {

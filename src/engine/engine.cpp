@@ -1,6 +1,6 @@
 #include "engine/engine.hpp"
 
-#include "core/lanes_avx.hpp"
+#include "core/lanes_avx512.hpp"
 #include "physics/damping_local.hpp"
 #include "physics/leapfrog.hpp"
 
@@ -145,9 +145,9 @@ PairLanes<L> scene_lanes(const Scene& s, const Index* i, const Index* j) {
 }
 
 // The passes below are written once over the lane type L and instantiated three times: with
-// Lane2 in functions for any x86-64 CPU, with Lane4 in functions with the "avx" target and in
-// functions with the AVX-512VL target (core/lanes_avx.hpp); compute_forces calls one set
-// (kernels).
+// Lane2 in functions for any x86-64 CPU, with Lane4 in functions with the "avx" target
+// (core/lanes_avx.hpp) and with Lane8 in functions with the AVX-512 target
+// (core/lanes_avx512.hpp); compute_forces calls one set (kernels).
 // flatten: the kernels and their helpers inline into the loops (and so become AVX code in the
 // AVX pair); out of line, g++ -O2 passes the kinematics and the results through memory at
 // every call. Inlining is value-neutral (-ffp-contract=off). Splitting a loop into a compute
@@ -271,8 +271,8 @@ void bond_pass(Simulation& sim) {
 [[gnu::flatten]] void bond_pass2(Simulation& sim) { bond_pass<Lane2>(sim); }
 [[CRUMBLE_AVX, gnu::flatten]] void contact_pass4(Scene& s, EnergyLedger& E) { contact_pass<Lane4>(s, E); }
 [[CRUMBLE_AVX, gnu::flatten]] void bond_pass4(Simulation& sim) { bond_pass<Lane4>(sim); }
-[[CRUMBLE_AVX512, gnu::flatten]] void contact_pass4x(Scene& s, EnergyLedger& E) { contact_pass<Lane4>(s, E); }
-[[CRUMBLE_AVX512, gnu::flatten]] void bond_pass4x(Simulation& sim) { bond_pass<Lane4>(sim); }
+[[CRUMBLE_AVX512, gnu::flatten]] void contact_pass8(Scene& s, EnergyLedger& E) { contact_pass<Lane8>(s, E); }
+[[CRUMBLE_AVX512, gnu::flatten]] void bond_pass8(Simulation& sim) { bond_pass<Lane8>(sim); }
 
 Kernels kernels_in_use = cpu_has_avx512vl() ? Kernels::avx512 : cpu_has_avx() ? Kernels::avx : Kernels::sse2;
 
@@ -324,7 +324,7 @@ void compute_forces(Simulation& sim) {
 
   // The order of the sums onto each ball: contacts, then bonds, each in (i, j) order, then walls.
   switch (kernels_in_use) {
-    case Kernels::avx512: contact_pass4x(s, E); bond_pass4x(sim); break;
+    case Kernels::avx512: contact_pass8(s, E); bond_pass8(sim); break;
     case Kernels::avx: contact_pass4(s, E); bond_pass4(sim); break;
     case Kernels::sse2: contact_pass2(s, E); bond_pass2(sim); break;
   }
@@ -542,9 +542,9 @@ std::size_t integrate_balls(Scene& s, BallSums& sum, bool book, bool rotation, b
                                                           bool weightless) {
   return integrate_balls<Lane4>(s, sum, book, rotation, weightless);
 }
-[[CRUMBLE_AVX512, gnu::flatten]] std::size_t integrate_balls4x(Scene& s, BallSums& sum, bool book, bool rotation,
-                                                              bool weightless) {
-  return integrate_balls<Lane4>(s, sum, book, rotation, weightless);
+[[CRUMBLE_AVX512, gnu::flatten]] std::size_t integrate_balls8(Scene& s, BallSums& sum, bool book, bool rotation,
+                                                             bool weightless) {
+  return integrate_balls<Lane8>(s, sum, book, rotation, weightless);
 }
 
 }  // namespace
@@ -564,7 +564,7 @@ void advance(Simulation& sim) {
   const bool weightless = std::memcmp(s.gravity.data(), Vec3::Zero().eval().data(), sizeof(Vec3)) == 0;
   BallSums sum{0.0, E.boundary, E.damping, E.body};
   const std::size_t far =
-      kernels_in_use == Kernels::avx512 ? integrate_balls4x(s, sum, E.on, sim.rotation, weightless)
+      kernels_in_use == Kernels::avx512 ? integrate_balls8(s, sum, E.on, sim.rotation, weightless)
       : kernels_in_use == Kernels::avx  ? integrate_balls4(s, sum, E.on, sim.rotation, weightless)
                                         : integrate_balls2(s, sum, E.on, sim.rotation, weightless);
   const double kinetic = sum.kinetic;

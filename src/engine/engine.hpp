@@ -67,8 +67,8 @@ void update_neighbors(Simulation& sim, bool force = false);
 double critical_time_step(const Scene& s);
 
 // The instruction sets the pair and ball kernels run on (core/lanes.hpp): two pairs (balls)
-// per instruction with SSE2, which every x86-64 CPU has; four with AVX; four with AVX-512VL's
-// 32 registers. All give the same bits (the lane tests and test_determinism check it): the
+// per instruction with SSE2, which every x86-64 CPU has; four with AVX; eight with AVX-512F
+// and VL (core/lanes_avx512.hpp). All give the same bits (the lane tests and test_determinism check it): the
 // choice changes only the speed. Process-wide; by default the fastest this CPU runs.
 // set_kernels picks one (benchmarks, tests) and throws std::invalid_argument for a set this
 // CPU cannot run.

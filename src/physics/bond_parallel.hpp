@@ -295,7 +295,8 @@ inline BondResult bond_parallel_step(const BondParams& p, BondState& s, const Pa
 }
 
 // W bonds at once on the W lanes of the same kernel (L = Lane2: W = 2; L = Lane4 from an AVX
-// caller, core/lanes_avx.hpp: W = 4): p and s hold W entries, lane a of k is bond a's
+// caller, core/lanes_avx.hpp: W = 4; L = Lane8 from an AVX-512 caller, core/lanes_avx512.hpp:
+// W = 8): p and s hold W entries, lane a of k is bond a's
 // kinematics; result(a, r) receives bond a's BondResult, in lane order. Bit for bit the
 // results of W calls of bond_parallel_step (tests/property/test_bond_parallel.cpp,
 // TwoLanesAreTwoSingleSteps, FourLanesAreFourSingleSteps), and faster: each instruction does

@@ -192,7 +192,7 @@ inline PairForces contact_linear_step(const LinearContactParams& p, ContactState
 }
 
 // W overlapping pairs at once on the W lanes (L = Lane2: W = 2; L = Lane4 from an AVX caller,
-// core/lanes_avx.hpp: W = 4); p and s hold W entries, lane a of k is pair a's kinematics;
+// core/lanes_avx.hpp: W = 4; L = Lane8 from an AVX-512 caller: W = 8); p and s hold W entries, lane a of k is pair a's kinematics;
 // result(a, F) receives pair a's PairForces, in lane order (a callback, as
 // bond_parallel_steps). Bit for bit W contact_linear_step calls
 // (tests/property/test_contact_linear.cpp, TwoLanesAreTwoSingleSteps, FourLanesAreFourSingleSteps).

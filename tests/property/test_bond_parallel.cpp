@@ -15,7 +15,7 @@
 #include <cstring>
 #include <vector>
 
-#include "core/lanes_avx.hpp"
+#include "core/lanes_avx512.hpp"
 #include "physics/bond_parallel.hpp"
 
 namespace crumble {
@@ -562,6 +562,17 @@ RC_GTEST_PROP(BondParallel, FourLanesAreFourSingleSteps, ()) {
   // since 2011 has it, so a CPU without it fails here rather than skip the check.
   RC_ASSERT(cpu_has_avx());
   check_lanes_are_single_steps<4>(bond_steps4);
+}
+[[CRUMBLE_AVX512, gnu::flatten]] void bond_steps8(const BondParams* const* p, BondState* const* s,
+                                                   const PairKinematics* k, double dt, BondResult* out) {
+  bond_parallel_steps<Lane8>(p, s, pair_lanes<Lane8>([&](int a) -> const PairKinematics& { return k[a]; }), dt,
+                             [&](int a, const BondResult& r) { out[a] = r; });
+}
+RC_GTEST_PROP(BondParallel, EightLanesAreEightSingleSteps, ()) {
+  // The engine runs eight lanes only on CPUs with AVX-512F and VL (engine.hpp, kernels); on
+  // another CPU no engine path runs them and there is nothing to compare.
+  if (!cpu_has_avx512vl()) RC_SUCCEED("no AVX-512VL: the engine never runs eight lanes here");
+  check_lanes_are_single_steps<8>(bond_steps8);
 }
 
 // The lanes give rotate_onto_plane's bits too, including a flip beyond 120 degrees (no tilt).

@@ -6,7 +6,7 @@
 #include <Eigen/Geometry>
 #include <cstring>
 
-#include "core/lanes_avx.hpp"
+#include "core/lanes_avx512.hpp"
 #include "physics/contact_linear.hpp"
 #include "physics/damping_local.hpp"
 
@@ -252,6 +252,16 @@ RC_GTEST_PROP(ContactLinear, FourLanesAreFourSingleSteps, ()) {
   // since 2011 has it, so a CPU without it fails here rather than skip the check.
   RC_ASSERT(cpu_has_avx());
   check_lanes_are_single_steps<4>(contact_steps4);
+}
+[[CRUMBLE_AVX512, gnu::flatten]] void contact_steps8(const LinearContactParams* const* p, ContactState* const* s,
+                                                      const PairKinematics* k, PairForces* out) {
+  contact_linear_steps<Lane8>(p, s, pair_lanes<Lane8>([&](int a) -> const PairKinematics& { return k[a]; }), kDt,
+                              [&](int a, const PairForces& F) { out[a] = F; });
+}
+RC_GTEST_PROP(ContactLinear, EightLanesAreEightSingleSteps, ()) {
+  // The engine runs eight lanes only on CPUs with AVX-512F and VL (engine.hpp, kernels).
+  if (!cpu_has_avx512vl()) RC_SUCCEED("no AVX-512VL: the engine never runs eight lanes here");
+  check_lanes_are_single_steps<8>(contact_steps8);
 }
 
 TEST(ContactLinear, SeriesStiffness) {

@@ -9,7 +9,7 @@
 #include <cstring>
 #include <vector>
 
-#include "core/lanes_avx.hpp"
+#include "core/lanes_avx512.hpp"
 #include "physics/leapfrog.hpp"
 
 using namespace crumble;
@@ -91,6 +91,11 @@ void check_lanes(const std::vector<Ball>& balls, double alpha, double dt, bool r
   check_lanes<Lane4>(balls, alpha, dt, rotation);
 }
 
+[[CRUMBLE_AVX512, gnu::flatten]] void check_eight_lanes(const std::vector<Ball>& balls, double alpha,
+                                                        double dt, bool rotation) {
+  check_lanes<Lane8>(balls, alpha, dt, rotation);
+}
+
 }  // namespace
 
 RC_GTEST_PROP(Leapfrog, TwoLanesAreTwoSingleBalls, ()) {
@@ -122,9 +127,19 @@ void check_vec3s() {
   EXPECT_TRUE(same_bits(q[W], Vec3(-1.0, -1.0, -1.0))) << "wrote past its W balls";
 }
 [[CRUMBLE_AVX, gnu::flatten]] void check_vec3s_four() { check_vec3s<Lane4>(); }
+[[CRUMBLE_AVX512, gnu::flatten]] void check_vec3s_eight() { check_vec3s<Lane8>(); }
 
 TEST(Lanes, Vec3sGoToTheirLanesAndBack) {
   check_vec3s<Lane2>();
   ASSERT_TRUE(cpu_has_avx()) << "the four-lane kernels need AVX";
   check_vec3s_four();
+  if (cpu_has_avx512vl()) check_vec3s_eight();  // the engine runs eight lanes only with AVX-512VL
+}
+
+RC_GTEST_PROP(Leapfrog, EightLanesAreEightSingleBalls, ()) {
+  // The engine runs eight lanes only on CPUs with AVX-512F and VL (engine.hpp, kernels).
+  if (!cpu_has_avx512vl()) RC_SUCCEED("no AVX-512VL: the engine never runs eight lanes here");
+  std::vector<Ball> balls;
+  for (int k = 0; k < 8; ++k) balls.push_back(draw_ball());
+  check_eight_lanes(balls, draw(0.0, 0.99), draw(1e-9, 1e-6), *rc::gen::arbitrary<bool>());
 }
