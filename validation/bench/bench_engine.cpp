@@ -18,8 +18,8 @@
 //       them). E.g. the compressed paper specimen while it is sheared.
 //   bench_engine peak
 //       the core's measured peak for the kernels' instruction sets (no FMA under
-//       -ffp-contract=off): independent two-wide SSE2 and four-wide AVX adds and multiplies,
-//       flops per ns of CPU.
+//       -ffp-contract=off): independent two-wide SSE2, four-wide AVX and eight-wide AVX-512
+//       adds and multiplies, flops per ns of CPU.
 // Every mode takes --kernels=sse2|avx|avx512 first (before the mode): the instruction set of
 // the pair and ball kernels (engine.hpp, kernels; default: the fastest the CPU runs), same
 // bits either way.
@@ -39,7 +39,7 @@
 #include <string>
 #include <vector>
 
-#include "core/lanes_avx.hpp"
+#include "core/lanes_avx512.hpp"
 #include "engine/scene_build.hpp"
 #include "io/checkpoint.hpp"
 #include "io/prepared.hpp"
@@ -178,6 +178,7 @@ double peak_flops_per_ns() {
 }
 [[gnu::flatten]] double peak_sse2() { return peak_flops_per_ns<Lane2>(); }
 [[CRUMBLE_AVX, gnu::flatten]] double peak_avx() { return peak_flops_per_ns<Lane4>(); }
+[[CRUMBLE_AVX512, gnu::flatten]] double peak_avx512() { return peak_flops_per_ns<Lane8>(); }
 
 // Continues a saved state through the scene's stages (`crumble run --from FILE` for a
 // prepared specimen, `--resume` for a checkpoint) and times repeats x steps of it, the stage
@@ -279,6 +280,8 @@ int main(int argc, char** argv) {
   } else if (mode == "peak") {
     std::printf("peak: %.2f flops per ns of CPU (two-wide SSE2 adds and multiplies)\n", peak_sse2());
     if (cpu_has_avx()) std::printf("peak: %.2f flops per ns of CPU (four-wide AVX adds and multiplies)\n", peak_avx());
+    if (cpu_has_avx512vl())
+      std::printf("peak: %.2f flops per ns of CPU (eight-wide AVX-512 adds and multiplies)\n", peak_avx512());
   } else {
     std::fprintf(stderr, "usage: bench_engine [--kernels=sse2|avx|avx512] MODE ...\n"
                          "       bench_engine scene FILE [steps] [repeats] [frames_every]\n"
