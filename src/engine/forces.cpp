@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstddef>
 
-#include "core/lanes_avx.hpp"
+#include "core/lanes_avx512.hpp"
 #include "engine/contact_law_pass.hpp"
 #include "engine/engine.hpp"
 #include "engine/kernels.hpp"
@@ -27,9 +27,9 @@ PairLanes<L> scene_lanes(const Scene& s, const Index* i, const Index* j) {
 }
 
 // The passes below are written once over the lane type L and instantiated three times: with
-// Lane2 in functions for any x86-64 CPU, with Lane4 in functions with the "avx" target and in
-// functions with the AVX-512VL target (core/lanes_avx.hpp); compute_forces calls them through
-// the table of engine/kernels.hpp.
+// Lane2 in functions for any x86-64 CPU, with Lane4 in functions with the "avx" target
+// (core/lanes_avx.hpp) and with Lane8 in functions with the AVX-512 target
+// (core/lanes_avx512.hpp); compute_forces calls them through the table of engine/kernels.hpp.
 // flatten: the kernels and their helpers inline into the loops (and so become AVX code in the
 // AVX pair); out of line, g++ -O2 passes the kinematics and the results through memory at
 // every call. Inlining is value-neutral (-ffp-contract=off). Splitting a loop into a compute
@@ -179,8 +179,8 @@ namespace kernels {
 [[gnu::flatten]] void bond_pass2(Simulation& sim) { bond_pass<Lane2>(sim); }
 [[CRUMBLE_AVX, gnu::flatten]] void contact_pass4(Scene& s, EnergyLedger& E) { contact_pass<Lane4>(s, E); }
 [[CRUMBLE_AVX, gnu::flatten]] void bond_pass4(Simulation& sim) { bond_pass<Lane4>(sim); }
-[[CRUMBLE_AVX512, gnu::flatten]] void contact_pass4x(Scene& s, EnergyLedger& E) { contact_pass<Lane4>(s, E); }
-[[CRUMBLE_AVX512, gnu::flatten]] void bond_pass4x(Simulation& sim) { bond_pass<Lane4>(sim); }
+[[CRUMBLE_AVX512, gnu::flatten]] void contact_pass8(Scene& s, EnergyLedger& E) { contact_pass<Lane8>(s, E); }
+[[CRUMBLE_AVX512, gnu::flatten]] void bond_pass8(Simulation& sim) { bond_pass<Lane8>(sim); }
 }  // namespace kernels
 
 void compute_forces(Simulation& sim) {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "core/lanes_avx.hpp"
+#include "core/lanes_avx512.hpp"
 #include "engine/divergence_checks.hpp"
 #include "engine/engine.hpp"
 #include "engine/kernels.hpp"
@@ -144,9 +144,9 @@ namespace kernels {
                                                           bool weightless) {
   return integrate_balls<Lane4>(s, sum, book, rotation, weightless);
 }
-[[CRUMBLE_AVX512, gnu::flatten]] std::size_t integrate_balls4x(Scene& s, BallSums& sum, bool book, bool rotation,
+[[CRUMBLE_AVX512, gnu::flatten]] std::size_t integrate_balls8(Scene& s, BallSums& sum, bool book, bool rotation,
                                                               bool weightless) {
-  return integrate_balls<Lane4>(s, sum, book, rotation, weightless);
+  return integrate_balls<Lane8>(s, sum, book, rotation, weightless);
 }
 }  // namespace kernels
 

@@ -24,16 +24,16 @@ struct StepKernels {
 const StepKernels& kernels_for(InstructionSet k);
 
 namespace kernels {
-// Two lanes (SSE2), four (AVX), four with AVX-512VL's registers.
+// Two lanes (SSE2), four (AVX), eight (AVX-512F and VL, core/lanes_avx512.hpp).
 void contact_pass2(Scene& s, EnergyLedger& E);
 void contact_pass4(Scene& s, EnergyLedger& E);
-void contact_pass4x(Scene& s, EnergyLedger& E);
+void contact_pass8(Scene& s, EnergyLedger& E);
 void bond_pass2(Simulation& sim);
 void bond_pass4(Simulation& sim);
-void bond_pass4x(Simulation& sim);
+void bond_pass8(Simulation& sim);
 std::size_t integrate_balls2(Scene& s, BallSums& sum, bool book, bool rotation, bool weightless);
 std::size_t integrate_balls4(Scene& s, BallSums& sum, bool book, bool rotation, bool weightless);
-std::size_t integrate_balls4x(Scene& s, BallSums& sum, bool book, bool rotation, bool weightless);
+std::size_t integrate_balls8(Scene& s, BallSums& sum, bool book, bool rotation, bool weightless);
 }  // namespace kernels
 
 }  // namespace crumble
