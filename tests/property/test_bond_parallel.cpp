@@ -257,10 +257,20 @@ double rate_to_fail(const Pair& q, const BondState& s, Mode m, double N_t) {
 
 // Drives one pure mode at a constant rate and checks the break happens at the first step
 // where the stress reaches the strength, in the right mode, and that a broken bond is inert.
+// The balls keep their positions while the drive loads the bond, so the drive must move no
+// centre relative to the other: bending about the contact point moves the centres of unequal
+// balls apart along t x n at (Rj - Ri) w / 2, and over the large rotation to failure (up to
+// 0.4 rad) that motion, frozen in place, loads the bond in compression as well. Bending is
+// therefore drawn between equal balls; the other modes move no centre relative to the other.
 RC_GTEST_PROP(BondParallel, BreaksWhenTheStressFirstReachesTheStrength, ()) {
-  const Pair q = draw_pair(true);
-  BondState s = bond_of(q);
   const Mode mode = draw_mode();
+  Pair q = draw_pair(true);
+  if (mode == Mode::bending) {
+    const Vec3 n = normal_of(q.k);
+    q.k.Rj = q.k.Ri;
+    q.k.xj = q.k.xi + (2.0 * q.k.Ri) * (1.0 + draw(-0.01, 0.01)) * n;
+  }
+  BondState s = bond_of(q);
   const bool tensile = is_tensile(mode);
   const double strength = tensile ? q.p.sigma_c : q.p.tau_c;
   const double N_t = draw(20.0, 2000.0);  // steps to failure
