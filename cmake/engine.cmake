@@ -29,6 +29,12 @@ if(CRUMBLE_TESTS)
   crumble_test(test_analytic SOURCES validation/test_analytic.cpp
                LIBS crumble_engine crumble_io)
   crumble_test(test_chung_ooi SOURCES validation/chung_ooi/test_chung_ooi.cpp LIBS crumble_engine)
+  # The sweeps behind validation/chung_ooi/figures.py (not a test by itself).
+  add_executable(chung_ooi_curves validation/chung_ooi/chung_ooi_curves.cpp)
+  target_link_libraries(chung_ooi_curves PRIVATE crumble_engine)
+  add_test(NAME chung_ooi_figures
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/validation/chung_ooi/figures.py
+                   --curves $<TARGET_FILE:chung_ooi_curves> ${CMAKE_BINARY_DIR}/chung-ooi-figures)
 endif()
 
 if(CRUMBLE_TESTS)

@@ -1,0 +1,165 @@
+#!/usr/bin/python3
+"""Chung and Ooi's benchmark figures with crumble's points on them.
+
+  figures.py [--curves PROGRAM] DIR
+
+With --curves, runs PROGRAM DIR first (build/bin/chung_ooi_curves: the sweeps as CSV files),
+then draws into DIR:
+  force_time.png   tests 1 and 2: normal force against time, against Hertz's closed form
+  restitution.png  test 3: rebound ratio against the input coefficient of restitution
+  oblique.png      test 4: tangential ratio, spin and rebound angle against the incident angle
+  spin.png         test 6: the contact point's tangential ratio against 3.5 mu (1 + e) v_n / V_s
+The reference lines are the closed forms (Hertz; the Coulomb impulse in gross sliding), which
+the paper's curves follow where they apply; its micro-slip curves (small angles) are not in
+this repository, so there crumble's points stand alone.
+"""
+import csv
+import math
+import os
+import subprocess
+import sys
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def hertz_shape(n=2000):
+    """F/F_max against t/t_c for Hertz's elastic impact: y'' = -5/4 y^(3/2), y(0) = 0, y'(0) = 1
+    (y = overlap/overlap_max, s = t v/overlap_max), integrated with RK4 until y returns to 0."""
+    s_c = 2.0 * 1.4716375  # (2/5) B(2/5, 1/2): the duration in these units
+    h = s_c / n
+    y, p, out = 0.0, 1.0, [(0.0, 0.0)]
+
+    def acc(u):
+        return -1.25 * max(u, 0.0) ** 1.5
+
+    for k in range(n):
+        k1y, k1p = p, acc(y)
+        k2y, k2p = p + 0.5 * h * k1p, acc(y + 0.5 * h * k1y)
+        k3y, k3p = p + 0.5 * h * k2p, acc(y + 0.5 * h * k2y)
+        k4y, k4p = p + h * k3p, acc(y + h * k3y)
+        y += h / 6 * (k1y + 2 * k2y + 2 * k3y + k4y)
+        p += h / 6 * (k1p + 2 * k2p + 2 * k3p + k4p)
+        out.append(((k + 1) * h / s_c, max(y, 0.0) ** 1.5))
+    return out
+
+
+def force_time(d):
+    data = rows(os.path.join(d, "force_time.csv"))
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    ref = hertz_shape()
+    ax.plot([a for a, _ in ref], [b for _, b in ref], "k-", lw=1.5, label="Hertz (closed form)")
+    marks = {"glass": "o", "limestone": "s", "Al alloy": "^", "Mg alloy": "v"}
+    for (test, mat) in sorted({(r["test"], r["material"]) for r in data}):
+        sel = [r for r in data if r["test"] == test and r["material"] == mat]
+        t0 = float(sel[0]["t"])
+        dt = float(sel[1]["t"]) - t0
+        tc, fmax = float(sel[0]["hertz_duration"]), float(sel[0]["hertz_force"])
+        pts = sel[:: max(1, len(sel) // 40)]
+        ax.plot([(float(r["t"]) - t0 + dt) / tc for r in pts], [float(r["force"]) / fmax for r in pts],
+                marks.get(mat, "o"), mfc="none", label=f"crumble, test {test}, {mat}")
+    ax.set_xlabel("t / t_c (Hertz)")
+    ax.set_ylabel("F / F_max (Hertz)")
+    ax.set_title("Chung and Ooi tests 1 and 2: elastic normal impact")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, "force_time.png"), dpi=120)
+    plt.close(fig)
+
+
+def restitution(d):
+    data = rows(os.path.join(d, "restitution.csv"))
+    fig, ax = plt.subplots(figsize=(5, 5))
+    ax.plot([0, 1], [0, 1], "k-", lw=1.5, label="e_out = e_in")
+    for mat, mark in (("Al oxide", "o"), ("cast iron", "s")):
+        sel = [r for r in data if r["material"] == mat]
+        ax.plot([float(r["e_in"]) for r in sel], [float(r["e_out"]) for r in sel], mark, mfc="none",
+                label=f"crumble, {mat}")
+    ax.set_xlabel("input coefficient of restitution")
+    ax.set_ylabel("rebound ratio -v_n'/v_n")
+    ax.set_title("Chung and Ooi test 3")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, "restitution.png"), dpi=120)
+    plt.close(fig)
+
+
+def oblique(d):
+    data = rows(os.path.join(d, "oblique.csv"))
+    mu, R, v = 0.092, 0.0025, 3.9
+    fig, axes = plt.subplots(1, 3, figsize=(14, 4.3))
+    for mat, mark in (("Al oxide", "o"), ("Al alloy", "s")):
+        sel = [r for r in data if r["material"] == mat]
+        th = [float(r["theta_deg"]) for r in sel]
+        axes[0].plot(th, [float(r["e_t"]) for r in sel], mark, mfc="none", label=f"crumble, {mat}")
+        axes[1].plot(th, [float(r["spin"]) for r in sel], mark, mfc="none", label=f"crumble, {mat}")
+        axes[2].plot(th, [float(r["rebound_deg"]) for r in sel], mark, mfc="none", label=f"crumble, {mat}")
+    # Gross sliding (tan theta >= 3.5 mu (1 + e)), with the normal ratio of the runs.
+    e = sum(float(r["e_n"]) for r in data) / len(data)
+    th = [t / 2 for t in range(2 * 30, 2 * 86)]
+    th = [t for t in th if math.tan(math.radians(t)) >= 3.5 * mu * (1 + e)]
+    axes[0].plot(th, [1 - mu * (1 + e) / math.tan(math.radians(t)) for t in th], "k-", label="gross sliding")
+    axes[1].plot(th, [2.5 * mu * (1 + e) * v * math.cos(math.radians(t)) / R for t in th], "k-",
+                 label="gross sliding")
+    axes[2].plot(th, [math.degrees(math.atan((math.tan(math.radians(t)) - 3.5 * mu * (1 + e)) / e)) for t in th],
+                 "k-", label="gross sliding")
+    for ax, y in zip(axes, ("tangential ratio v_t'/v_t", "spin after impact (rad/s)",
+                            "rebound angle of the contact point (deg)")):
+        ax.set_xlabel("incident angle (deg)")
+        ax.set_ylabel(y)
+        ax.legend(fontsize=8)
+    fig.suptitle("Chung and Ooi test 4: oblique impact at 3.9 m/s, mu = 0.092, e = 0.98")
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, "oblique.png"), dpi=120)
+    plt.close(fig)
+
+
+def spin(d):
+    data = rows(os.path.join(d, "spin.csv"))
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    x = [float(r["x"]) for r in data]
+    ax.plot([0, 1], [-1, 0], "k-", lw=1.5, label="gross sliding: beta = x - 1")
+    ax.plot(x, [float(r["beta"]) for r in data], "o", mfc="none", label="crumble, Al alloy")
+    ax.set_xlim(0, max(x) * 1.05)
+    ax.set_xlabel("3.5 mu (1 + e) v_n / V_s")
+    ax.set_ylabel("beta = -V_s'/V_s")
+    ax.set_title("Chung and Ooi test 6: spinning sphere on a plane")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, "spin.png"), dpi=120)
+    plt.close(fig)
+
+
+def main(argv):
+    args = argv[1:]
+    curves = None
+    if len(args) >= 2 and args[0] == "--curves":
+        curves, args = args[1], args[2:]
+    if len(args) != 1:
+        sys.exit("usage: figures.py [--curves PROGRAM] DIR (DIR receives the CSV files and the figures)")
+    d = args[0]
+    os.makedirs(d, exist_ok=True)
+    if curves:
+        subprocess.run([curves, d], check=True)
+    for name in ("force_time.csv", "restitution.csv", "oblique.csv", "spin.csv"):
+        if not os.path.exists(os.path.join(d, name)):
+            sys.exit(f"error: {d}/{name} is missing; run with --curves build/bin/chung_ooi_curves")
+    force_time(d)
+    restitution(d)
+    oblique(d)
+    spin(d)
+    for name in ("force_time.png", "restitution.png", "oblique.png", "spin.png"):
+        size = os.path.getsize(os.path.join(d, name))
+        if size < 10000:
+            sys.exit(f"error: {d}/{name} has {size} bytes: the figure is empty")
+        print(f"wrote {d}/{name} ({size} bytes)")
+
+
+if __name__ == "__main__":
+    main(sys.argv)
