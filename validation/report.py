@@ -48,7 +48,9 @@ def read_csv(path):
     body = rows[1:]
     if body and len(body[-1]) != len(rows[0]):
         body.pop()
-    return rows[0], body
+    # Earlier builds named the stored terms' changes E_strain, E_bond, E_kinetic.
+    earlier = {"E_strain": "dE_strain", "E_bond": "dE_bond", "E_kinetic": "dE_kinetic"}
+    return [earlier.get(name, name) for name in rows[0]], body
 
 
 class Run:
@@ -405,7 +407,7 @@ def claim9(runs, unc):
         if r.c["axial_strain"][-1] < 0.03:
             return "a run ends before 3% axial strain", "not measured", ""
         d = lambda *cols: sum(end(r, c) - at_strain(r, c, 0.03) for c in cols)
-        ef, stored = d("E_friction"), d("E_strain", "E_bond", "E_kinetic")
+        ef, stored = d("E_friction"), d("dE_strain", "dE_bond", "dE_kinetic")
         ed, ew = d("E_damping", "E_bond_released", "E_contact_released", "energy_residual"), d("E_boundary")
         good = bool(ef > 0 and ef > ed and abs(stored) <= 0.2 * ef)
         ok &= good
@@ -656,8 +658,8 @@ METHOD = """\
   is why the allowance was added); reported: the size of the largest rise and the band where
   the rise is at least half of it. "New fragments" are those of the last snapshot finer than
   0.99 x the smallest initial size.
-- Energies (claims 9-12): E_f = `E_friction`, E_w = `E_boundary`, stored terms = `E_strain`,
-  `E_bond`, `E_kinetic` (changes since the start of shearing), the paper's E_d = `E_damping` +
+- Energies (claims 9-12): E_f = `E_friction`, E_w = `E_boundary`, stored terms = `dE_strain`,
+  `dE_bond`, `dE_kinetic` (changes since the start of shearing; `E_strain`, `E_bond`, `E_kinetic` in files of earlier builds), the paper's E_d = `E_damping` +
   `E_bond_released` + `E_contact_released` + `energy_residual`.
 - Claim 12: E_f where B_b first reaches the level, linear between the two rows around it.
 """

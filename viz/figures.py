@@ -32,13 +32,13 @@ plt.rcParams.update({"font.size": 11, "axes.labelsize": 12, "axes.titlesize": 12
                      "grid.alpha": 0.3})
 
 # Energy terms of Fig. 7 (paper Eq. 4 symbols): (label, history.csv columns summed, colour).
-# E_strain, E_bond and E_kinetic in history.csv are already changes since the stage start.
+# dE_strain, dE_bond and dE_kinetic in history.csv are changes since the stage start.
 ENERGY_TERMS = [
     (r"$E_w$ boundary work (input)", ("E_boundary",), "black"),
-    (r"$\Delta E_c$ contact strain", ("E_strain",), "tab:blue"),
-    (r"$\Delta E_{pb}$ bond strain", ("E_bond",), "tab:orange"),
+    (r"$\Delta E_c$ contact strain", ("dE_strain",), "tab:blue"),
+    (r"$\Delta E_{pb}$ bond strain", ("dE_bond",), "tab:orange"),
     (r"$E_f$ friction", ("E_friction",), "tab:red"),
-    (r"$\Delta E_k$ kinetic", ("E_kinetic",), "tab:purple"),
+    (r"$\Delta E_k$ kinetic", ("dE_kinetic",), "tab:purple"),
     (r"$E_{damp}$ local damping", ("E_damping",), "tab:green"),
     (r"$E_{rel}$ released (bonds + contacts)", ("E_bond_released", "E_contact_released"),
      "tab:brown"),
@@ -76,13 +76,17 @@ def open_text(path):
     return gzip.open(path, "rt", newline="") if path.endswith(".gz") else open(path, newline="")
 
 
+EARLIER_NAMES = {"E_strain": "dE_strain", "E_bond": "dE_bond", "E_kinetic": "dE_kinetic"}
+
+
 def read_history(path):
     """history.csv (or history.csv.gz) -> (stage names per row, {column: list of float})."""
     with open_text(path) as f:
         rows = list(csv.reader(f))
     if not rows:
         raise RunError(f"{path} is empty (no header)")
-    header = rows[0]
+    # Earlier builds named the stored terms' changes E_strain, E_bond, E_kinetic.
+    header = [EARLIER_NAMES.get(name, name) for name in rows[0]]
     if "stage" not in header or "axial_strain" not in header:
         raise RunError(f"{path}: header has no 'stage' or 'axial_strain' column")
     stages, cols = [], {name: [] for name in header if name != "stage"}

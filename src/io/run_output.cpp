@@ -14,10 +14,10 @@ namespace crumble {
 const char* const kHistoryHeader =
     "step,time,stage,axial_strain,volumetric_strain,sigma_1,sigma_3,q,p,stress_ratio,"
     "bonds_intact,bond_broken_ratio,breakage_index,breakage_index_hardin,fragments,E_boundary,"
-    "E_body,E_strain,E_bond,E_friction,E_kinetic,E_damping,E_bond_released,E_contact_released,"
+    "E_body,dE_strain,dE_bond,E_friction,dE_kinetic,E_damping,E_bond_released,E_contact_released,"
     "energy_residual,E_d_paper,E_viscous";
 
-// The header before E_viscous: the rows of a prepared state written by an earlier crumble.
+// The header before E_viscous (and before the stored terms' changes were named dE_): the rows of a prepared state written by an earlier crumble.
 const char* const kHistoryHeaderBeforeViscous =
     "step,time,stage,axial_strain,volumetric_strain,sigma_1,sigma_3,q,p,stress_ratio,"
     "bonds_intact,bond_broken_ratio,breakage_index,breakage_index_hardin,fragments,E_boundary,"
@@ -27,7 +27,8 @@ const char* const kHistoryHeaderBeforeViscous =
 std::string history_in_this_layout(const std::string& text) {
   const std::string old_header = std::string(kHistoryHeaderBeforeViscous) + "\n";
   if (text.rfind(old_header, 0) != 0) return text;
-  // Each row gains E_viscous: 0 where the energy columns hold values (no dashpots existed),
+  // The same numbers under this layout's names (the stored terms were changes then too), and
+  // each row gains E_viscous: 0 where the energy columns hold values (no dashpots existed),
   // empty where they are empty ([output] energy = false, a row ending in ",,").
   std::string out = std::string(kHistoryHeader) + "\n";
   std::size_t at = old_header.size();

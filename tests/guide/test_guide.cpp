@@ -66,7 +66,7 @@ const PullRun& pull_run() {
 }  // namespace
 
 // E1: the contact time of the head-on impact with ball kn doubled, counted as the student does,
-// from the history rows with E_strain > 0.
+// from the history rows with dE_strain > 0.
 TEST(Guide, E1ContactTimeWhenKnDoubles) {
   const double m_eff = sphere_mass(2600.0, 1e-3) / 2.0;  // kg
   const double Kn = in_series(8e6, 8e6);                 // N/m

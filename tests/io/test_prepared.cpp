@@ -4,12 +4,14 @@
 // is refused naming the first key that differs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 
 #include "engine/scene_build.hpp"
 #include "io/prepared.hpp"
+#include "io/run_output.hpp"
 #include "support/scene_builders.hpp"
 
 using namespace crumble;
@@ -152,4 +154,38 @@ TEST(Prepared, RefusesAnotherSceneNamingTheFirstDifferingKey) {
   const std::string plain = write_temp("plain.bin", checkpoint_bytes("scene", "commit", build_simulation(spec), next, {}));
   EXPECT_NE(refusal(plain, spec).find("not a prepared specimen"), std::string::npos) << refusal(plain, spec);
   std::filesystem::remove_all(std::string(CRUMBLE_BINARY_DIR) + "/test_prepared_dir");
+}
+
+// A prepared state written by an earlier build carries history rows of the earlier layout
+// (stored terms named E_strain, E_bond, E_kinetic; no E_viscous): a run from it writes them in
+// this layout, the numbers unchanged, E_viscous 0 where the ledger was on and empty where it
+// was off; text already in this layout is left as it is. And a run folder of the earlier
+// layout is not resumed into (its rows would mix two layouts).
+TEST(Prepared, EarlierHistoryRowsComeInThisLayout) {
+  const std::string old_header =
+      "step,time,stage,axial_strain,volumetric_strain,sigma_1,sigma_3,q,p,stress_ratio,"
+      "bonds_intact,bond_broken_ratio,breakage_index,breakage_index_hardin,fragments,E_boundary,"
+      "E_body,E_strain,E_bond,E_friction,E_kinetic,E_damping,E_bond_released,E_contact_released,"
+      "energy_residual,E_d_paper";
+  const std::string on = "9,1e-06,iso,0,0,1,1,0,1,0,4,0,0,,1,2,0,3,4,5,6,7,0,0,1e-12,7";
+  const std::string off = "9,1e-06,iso,0,0,1,1,0,1,0,4,0,0,,1,,,,,,,,,,,";
+  const std::string migrated = history_in_this_layout(old_header + "\n" + on + "\n" + off + "\n");
+  EXPECT_EQ(migrated, std::string(kHistoryHeader) + "\n" + on + ",0\n" + off + ",\n");
+  EXPECT_EQ(history_in_this_layout(migrated), migrated);
+  // Every row has as many fields as the header.
+  auto fields = [](const std::string& line) { return std::count(line.begin(), line.end(), ',') + 1; };
+  EXPECT_EQ(fields(on + ",0"), fields(kHistoryHeader));
+  EXPECT_EQ(fields(off + ","), fields(kHistoryHeader));
+
+  const std::string dir = ::testing::TempDir() + "/earlier_layout";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/history.csv") << old_header << "\n" << on << "\n";
+  OutputCursor c;
+  c.history_bytes = std::int64_t(old_header.size() + on.size() + 2);
+  try {
+    RunOutput out(dir, c);
+    ADD_FAILURE() << "resumed into a history of the earlier layout";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("history.csv has the columns of another crumble"), std::string::npos) << e.what();
+  }
 }

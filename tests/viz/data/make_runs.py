@@ -17,8 +17,8 @@ import sys
 
 HEADER = ("step,time,stage,axial_strain,volumetric_strain,sigma_1,sigma_3,q,p,stress_ratio,"
           "bonds_intact,bond_broken_ratio,breakage_index,breakage_index_hardin,fragments,"
-          "E_boundary,E_body,E_strain,E_bond,E_friction,E_kinetic,E_damping,E_bond_released,"
-          "E_contact_released,energy_residual,E_d_paper")
+          "E_boundary,E_body,dE_strain,dE_bond,E_friction,dE_kinetic,E_damping,E_bond_released,"
+          "E_contact_released,energy_residual,E_d_paper,E_viscous")
 SIGMA_3 = 400e3     # Pa, confining stress
 VOLUME = 1.9e-6     # m^3, a 12.4 mm cube (scenes/small_triaxial.toml)
 N_P = 2000          # bonds intact at the start of shearing
@@ -51,10 +51,10 @@ def shear_rows(q_peak, softening, bb_max, dilation):
                          bonds_intact=round(N_P * (1 - bb)), bond_broken_ratio=bb,
                          breakage_index=0.8 * bb, breakage_index_hardin=0.6 * bb,
                          fragments=40 + round(N_P * bb / 10), E_boundary=e_boundary, E_body=0.0,
-                         E_strain=e_strain, E_bond=e_bond, E_friction=e_friction,
-                         E_kinetic=e_kinetic, E_damping=e_damping, E_bond_released=e_bond_rel,
+                         dE_strain=e_strain, dE_bond=e_bond, E_friction=e_friction,
+                         dE_kinetic=e_kinetic, E_damping=e_damping, E_bond_released=e_bond_rel,
                          E_contact_released=e_contact_rel, energy_residual=residual,
-                         E_d_paper=e_damping + e_bond_rel + e_contact_rel + residual))
+                         E_d_paper=e_damping + e_bond_rel + e_contact_rel + residual, E_viscous=0.0))
     return rows
 
 
