@@ -4,6 +4,9 @@ if(CRUMBLE_VTK)
   add_library(crumble_frames STATIC src/io/scene_frames.cpp)
   target_link_libraries(crumble_frames PUBLIC crumble_engine crumble_vtk)
 endif()
+# The oracle: published cases for other codes and the judge of their results (above the engine).
+add_library(crumble_oracle STATIC src/oracle/oracle.cpp)
+target_link_libraries(crumble_oracle PUBLIC crumble_core)
 add_executable(crumble src/cli/main.cpp)
 # The commit the binary was configured from, recorded in summary.json.
 execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} describe --always --dirty
@@ -18,7 +21,7 @@ if(CRUMBLE_VTK)
   target_compile_definitions(crumble-render PRIVATE CRUMBLE_COMMIT="${CRUMBLE_COMMIT}"
                                                     CRUMBLE_VERSION="${PROJECT_VERSION}")
 endif()
-target_link_libraries(crumble PRIVATE crumble_engine crumble_io CLI11::CLI11)
+target_link_libraries(crumble PRIVATE crumble_engine crumble_io crumble_oracle CLI11::CLI11)
 if(CRUMBLE_VTK)
   target_link_libraries(crumble PRIVATE crumble_frames)
   target_compile_definitions(crumble PRIVATE CRUMBLE_HAVE_VTK)
@@ -32,6 +35,8 @@ endif()
 if(CRUMBLE_TESTS)
   add_test(NAME cli COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/test_cli.sh ${PROJECT_SOURCE_DIR}
            $<TARGET_FILE:crumble> ${CMAKE_BINARY_DIR}/cli-test)
+  add_test(NAME oracle COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/test_oracle.sh $<TARGET_FILE:crumble>
+           ${CMAKE_BINARY_DIR}/oracle-test)
 endif()
 
 if(CRUMBLE_TESTS)

@@ -112,12 +112,19 @@ def main():
             page += [f".SH {heading}"] + entries(blocks[title])
     if "Subcommands" in blocks:
         page += [".SH COMMANDS"]
+        def command(path):
+            """One COMMANDS subsection per subcommand, and per subcommand of a subcommand."""
+            sub_description, sub_usage, sub_blocks = parse_help(run(exe, *path, "--help"), name)
+            out = [f'.SS "{roff(name)} {roff(" ".join(path))}"', roff(sub_description),
+                   ".PP", f"\\fB{roff(sub_usage)}\\fR"]
+            for title in ("Positionals", "Options", "Subcommands"):
+                out += entries(sub_blocks.get(title, []))
+            for inner, _ in sub_blocks.get("Subcommands", []):
+                out += command(path + [inner])
+            return out
+
         for sub, _ in blocks["Subcommands"]:
-            sub_description, sub_usage, sub_blocks = parse_help(run(exe, sub, "--help"), name)
-            page += [f'.SS "{roff(name)} {roff(sub)}"', roff(sub_description),
-                     ".PP", f"\\fB{roff(sub_usage)}\\fR"]
-            for title in ("Positionals", "Options"):
-                page += entries(sub_blocks.get(title, []))
+            page += command([sub])
     if hand_rest:
         page.append(hand_rest)
     text = "\n".join(page) + "\n"

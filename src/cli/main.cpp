@@ -25,6 +25,7 @@
 #include "io/prepared.hpp"
 #include "io/run_output.hpp"
 #include "io/scene_toml.hpp"
+#include "oracle/oracle.hpp"
 #ifdef CRUMBLE_HAVE_VTK
 #include "io/scene_frames.hpp"
 #include "io/vtk_read.hpp"
@@ -421,6 +422,57 @@ int cmd_analyze(const std::string& path, double density) {
 
 }  // namespace
 
+// crumble oracle list | export CASE|all DIR [--for crumble|lammps|yade] | judge CASE DIR
+// (docs/ORACLE.md).
+int cmd_oracle_list() {
+  std::printf("%-26s %-8s %s\n", "case", "lammps", "what");
+  for (const oracle::Case& c : oracle::cases())
+    std::printf("%-26s %-8s %s\n", c.name.c_str(), c.lammps_cannot.empty() ? "yes" : "no", c.summary.c_str());
+  return 0;
+}
+
+int cmd_oracle_export(const std::string& name, const std::string& dir, const std::string& peer) {
+  std::vector<const oracle::Case*> chosen;
+  if (name == "all") {
+    for (const oracle::Case& c : oracle::cases()) chosen.push_back(&c);
+  } else if (const oracle::Case* c = oracle::find_case(name)) {
+    chosen.push_back(c);
+  } else {
+    std::fprintf(stderr, "error: no oracle case '%s'; `crumble oracle list` names them\n", name.c_str());
+    return 2;
+  }
+  if (peer == "yade") {
+    std::fprintf(stderr, "error: this crumble writes no YADE scripts yet; export --for crumble or --for lammps\n");
+    return 2;
+  }
+  int skipped = 0;
+  for (const oracle::Case* c : chosen) {
+    const std::string folder = dir + "/" + c->name;
+    if (peer == "lammps" && !c->lammps_cannot.empty()) {
+      std::printf("%-26s not exported for LAMMPS: %s\n", c->name.c_str(), c->lammps_cannot.c_str());
+      ++skipped;
+      continue;
+    }
+    std::filesystem::create_directories(folder);
+    write_text(folder, "expected.json", oracle::expected_json(*c));
+    if (peer == "lammps") write_text(folder, "in.lammps", oracle::lammps_deck(*c));
+    else write_text(folder, "scene.toml", oracle::crumble_scene(*c));
+    std::printf("%-26s %s/%s\n", c->name.c_str(), folder.c_str(), peer == "lammps" ? "in.lammps" : "scene.toml");
+  }
+  // A single case that the peer cannot express is an error; `all` exports what it can.
+  return name != "all" && skipped > 0 ? 2 : 0;
+}
+
+int cmd_oracle_judge(const std::string& name, const std::string& dir) {
+  const oracle::Case* c = oracle::find_case(name);
+  if (!c) {
+    std::fprintf(stderr, "error: no oracle case '%s'; `crumble oracle list` names them\n", name.c_str());
+    return 2;
+  }
+  const int failed = oracle::judge(*c, oracle::observe(*c, dir), stdout);
+  return failed == 0 ? 0 : 1;
+}
+
 int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // the plan reaches a log file before the run starts
   CLI::App app{"crumble: a reference DEM engine for crushable granular materials"};
@@ -447,10 +499,24 @@ int main(int argc, char** argv) {
   CLI::App* analyze = app.add_subcommand("analyze", "fragments, PSD and sizes of a VTK frame");
   analyze->add_option("frame", frame, "frame file (.vtp)")->required()->type_name("FILE");
   analyze->add_option("--density", density, "ball density for masses, kg/m^3 (default 2600)")->type_name("RHO");
+  CLI::App* oracle_cmd = app.add_subcommand("oracle", "published cases for other DEM codes, and a judge of their results");
+  oracle_cmd->require_subcommand(1);
+  CLI::App* oracle_list = oracle_cmd->add_subcommand("list", "the cases, and which peers can run them");
+  std::string oracle_case, oracle_dir, peer = "crumble";
+  CLI::App* oracle_export = oracle_cmd->add_subcommand("export", "write DIR/CASE/ (scene.toml or in.lammps, expected.json)");
+  oracle_export->add_option("case", oracle_case, "a case of `crumble oracle list`, or all")->required()->type_name("CASE");
+  oracle_export->add_option("dir", oracle_dir, "the folder the case folders go into")->required()->type_name("DIR");
+  oracle_export->add_option("--for", peer, "the code that runs it")->check(CLI::IsMember({"crumble", "lammps", "yade"}));
+  CLI::App* oracle_judge = oracle_cmd->add_subcommand("judge", "compare a run of CASE in DIR with the expected values");
+  oracle_judge->add_option("case", oracle_case, "the case")->required()->type_name("CASE");
+  oracle_judge->add_option("dir", oracle_dir, "the case folder: trace.csv, or crumble's out/")->required()->type_name("DIR");
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run) return cmd_run(scene, out, sets, resume, prepare, from);
     if (*check) return cmd_check(scene, sets);
+    if (*oracle_list) return cmd_oracle_list();
+    if (*oracle_export) return cmd_oracle_export(oracle_case, oracle_dir, peer);
+    if (*oracle_judge) return cmd_oracle_judge(oracle_case, oracle_dir);
     return cmd_analyze(frame, density);
   } catch (const SceneError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

@@ -1,0 +1,58 @@
+#!/bin/sh
+# crumble oracle: the cases export as crumble scenes and as LAMMPS decks (where LAMMPS can
+# express them, else the export says why), each run is judged PASS against its expected
+# values, a spoilt result is judged FAIL (exit 1), and unknown cases and peers are refused.
+# The LAMMPS part runs Debian's lmp (tools/install-deps.sh installs it).
+# Usage: test_oracle.sh CRUMBLE WORKDIR
+set -u
+crumble=$1
+work=$2
+rm -rf "$work"; mkdir -p "$work"
+fail() { echo "FAIL: $*"; exit 1; }
+
+"$crumble" oracle list > "$work/list" || fail "oracle list failed"
+grep -q "^co2_al_alloy .*yes" "$work/list" || fail "oracle list: no co2_al_alloy for LAMMPS: $(cat "$work/list")"
+grep -q "^co3_al_oxide_e05 .*no" "$work/list" || fail "oracle list: co3_al_oxide_e05 should say LAMMPS cannot"
+
+# crumble's own runs of every case pass.
+"$crumble" oracle export all "$work/crumble" > "$work/export.log" || fail "export --for crumble failed"
+cases=$(sed -n '2,$s/ .*//p' "$work/list")
+for c in $cases; do
+  [ -f "$work/crumble/$c/scene.toml" ] && [ -f "$work/crumble/$c/expected.json" ] || fail "$c: scene.toml or expected.json not written"
+  (cd "$work/crumble/$c" && "$crumble" run scene.toml --out out > run.log 2>&1) || fail "$c: crumble run failed"
+  "$crumble" oracle judge "$c" "$work/crumble/$c" > "$work/crumble/$c/judge.log"; code=$?
+  [ "$code" = 0 ] || fail "$c: crumble's own run judged $code: $(cat "$work/crumble/$c/judge.log")"
+  grep -q "quantities pass, 0 fail" "$work/crumble/$c/judge.log" || fail "$c: no count line"
+done
+
+# A result spoilt by 1% in force: the peak fails and the judge exits 1.
+c=co2_al_alloy
+awk -F, 'BEGIN { OFS = "," } NR == 1 { for (k = 1; k <= NF; ++k) if ($k == "plane_Fn") col = k; print; next }
+         { $col = $col * 1.01; print }' "$work/crumble/$c/out/walls.csv" > "$work/walls.csv" &&
+  mv "$work/walls.csv" "$work/crumble/$c/out/walls.csv"
+"$crumble" oracle judge "$c" "$work/crumble/$c" > "$work/spoilt.log"; code=$?
+[ "$code" = 1 ] || fail "a 1% force error judged with exit $code: $(cat "$work/spoilt.log")"
+grep -q "^peak_force .*FAIL" "$work/spoilt.log" || fail "peak_force not failed: $(cat "$work/spoilt.log")"
+
+# Refusals: an unknown case, a case LAMMPS cannot express, YADE.
+"$crumble" oracle judge no_such_case "$work" > "$work/out" 2>&1; code=$?
+[ "$code" = 2 ] && grep -q "no oracle case 'no_such_case'" "$work/out" || fail "unknown case: exit $code: $(cat "$work/out")"
+"$crumble" oracle export co3_al_oxide_e05 "$work/l" --for lammps > "$work/out" 2>&1; code=$?
+[ "$code" = 2 ] && grep -q "not exported for LAMMPS" "$work/out" && [ ! -e "$work/l/co3_al_oxide_e05/in.lammps" ] ||
+  fail "a case LAMMPS cannot express: exit $code: $(cat "$work/out")"
+"$crumble" oracle export co2_al_alloy "$work/y" --for yade > "$work/out" 2>&1; code=$?
+[ "$code" = 2 ] && grep -q "no YADE scripts" "$work/out" || fail "--for yade: exit $code: $(cat "$work/out")"
+
+# LAMMPS: every case it can express, run with Debian's lmp and judged.
+command -v lmp > /dev/null || fail "lmp (Debian's lammps) is not installed: run tools/install-deps.sh"
+"$crumble" oracle export all "$work/lammps" --for lammps > "$work/lammps.log" || fail "export --for lammps failed"
+n=0
+for d in "$work"/lammps/*/; do
+  c=$(basename "$d")
+  (cd "$d" && lmp -in in.lammps -log none > lmp.log 2>&1) || fail "$c: lmp failed: $(tail -3 "$d/lmp.log")"
+  "$crumble" oracle judge "$c" "$d" > "$d/judge.log"; code=$?
+  [ "$code" = 0 ] || fail "$c: LAMMPS judged $code: $(cat "$d/judge.log")"
+  n=$((n + 1))
+done
+[ "$n" -ge 6 ] || fail "only $n cases ran in LAMMPS"
+echo "ok: $(echo $cases | wc -w) cases judged for crumble, $n for LAMMPS"
