@@ -408,7 +408,8 @@ def claim9(runs, unc):
             return "a run ends before 3% axial strain", "not measured", ""
         d = lambda *cols: sum(end(r, c) - at_strain(r, c, 0.03) for c in cols)
         ef, stored = d("E_friction"), d("dE_strain", "dE_bond", "dE_kinetic")
-        ed, ew = d("E_damping", "E_bond_released", "E_contact_released", "energy_residual"), d("E_boundary")
+        viscous = ("E_viscous",) if "E_viscous" in r.c else ()  # dashpots, in files that have the column
+        ed, ew = d("E_damping", *viscous, "E_bond_released", "E_contact_released", "energy_residual"), d("E_boundary")
         good = bool(ef > 0 and ef > ed and abs(stored) <= 0.2 * ef)
         ok &= good
         parts.append(f"mu {r.mu:g}: dE_f {mj(ef)}, d(E_c+E_pb+E_k) {mj(stored)}, dE_d {mj(ed)}, dE_w {mj(ew)}"

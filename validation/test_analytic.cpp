@@ -170,3 +170,40 @@ TEST(Analytic, EnergyErrorFallsAtSecondOrder) {
     EXPECT_LT(err[0], 1e-3);  // already small at the coarsest step
   }
 }
+
+// Linear springs with dashpots (MODEL (62)): a free impact rebounds with the coefficient of
+// restitution e, exactly for the continuous spring-dashpot; the leapfrog's dashpot, driven by
+// the half-step velocity, shifts it by O(dt/t_c): within 2e-3 at 600 steps per contact.
+// Ball on ball (e of the material) and ball on a wall (the smaller of the ball's and the
+// wall's e, here the wall's).
+TEST(Analytic, LinearDashpotsReboundWithTheRestitution) {
+  for (double e : {0.3, 0.7}) {
+    for (bool on_wall : {false, true}) {
+      SceneSpec s;
+      s.path = "<dashpot impact>";
+      s.run.local_damping = 0.0;
+      MaterialSpec m = linear_material("glass", 0.0);
+      m.restitution = on_wall ? 0.9 : e;
+      s.materials = {m};
+      const double r = 1e-3, v = 0.1;
+      const double m_eff = on_wall ? ball_mass(r) : ball_mass(r) / 2.0;
+      const double Kn = in_series(4e6, 4e6);  // N/m, ball and ball or ball and wall (kn 4e6 each)
+      s.run.dt = kPi * std::sqrt(m_eff / Kn) / 600.0;
+      if (on_wall) {
+        s.balls = {ball({0, 0, r}, r, {0, 0, -v})};
+        WallSpec w = wall("floor", {0, 0, 0}, {0, 0, 1}, 0.0);
+        w.restitution = e;
+        s.walls = {w};
+      } else {
+        s.balls = {ball({0, 0, 0}, r, {v, 0, 0}), ball({2 * r, 0, 0}, r, {-v, 0, 0})};
+      }
+      s.stages = {free_stage(3000)};
+      Simulation sim = build_simulation(s);
+      for (int n = 0; n < 3000; ++n) step(sim);
+      const double e_out = on_wall ? sim.scene.v[0].z() / v : sim.scene.v[1].x() / v;
+      report(on_wall ? "linear dashpot, ball on wall: rebound ratio" : "linear dashpot, two balls: rebound ratio", e,
+             e_out, 2e-3 / e);
+      EXPECT_NEAR(e_out, e, 2e-3) << "e = " << e << (on_wall ? " on the wall" : " ball on ball");
+    }
+  }
+}

@@ -45,6 +45,8 @@ ENERGY_TERMS = [
     ("residual of Eq. 4", ("energy_residual",), "tab:gray"),
 ]
 BODY_TERM = (r"$E_b$ body work (gravity)", ("E_body",), "tab:olive")
+# Contact dashpots: drawn when a run has them (files of earlier builds have no such column).
+VISCOUS_TERM = (r"$E_{visc}$ contact dashpots", ("E_viscous",), "tab:cyan")
 
 
 class RunError(Exception):
@@ -318,6 +320,8 @@ def fig7(runs, unc, out_dir):
     # Gravity is off in the paper; E_b is drawn only when some run has body work.
     terms = ENERGY_TERMS[:1] + ([BODY_TERM] if any(np.any(r.cols["E_body"] != 0) for r in runs)
                                else []) + ENERGY_TERMS[1:]
+    if all("E_viscous" in r.cols for r in runs) and any(np.any(r.cols["E_viscous"] != 0) for r in runs):
+        terms.insert(terms.index(ENERGY_TERMS[5]) + 1, VISCOUS_TERM)
     scale, unit = energy_unit([term_value(r, cs) for r in runs for _, cs, _ in terms])
     fig, axes = panel_grid(len(runs), 6.8, sharey=True)
     for a, run in zip(axes, runs):

@@ -23,7 +23,9 @@ struct EnergyLedger {
   double damping = 0.0;           // local damping dissipation
   double viscous = 0.0;           // contact dashpot dissipation
   double bond_released = 0.0;     // stored energy of bonds at the step they broke
-  double contact_released = 0.0;  // shear-spring energy of contacts that separated while loaded
+  // shear-spring energy of contacts that separated while loaded, and that a Hertz-Mindlin
+  // spring gives up as its contact shrinks (MODEL (20), (60))
+  double contact_released = 0.0;
   // Stored now, J (strain and bond as of the last refresh_stored_energy, kinetic every step).
   double strain = 0.0;   // contacts, ball-ball and ball-wall
   double bond = 0.0;     // intact parallel bonds

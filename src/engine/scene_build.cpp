@@ -104,13 +104,17 @@ void add_contact_laws(Scene& s, const SceneSpec& spec) {
           effective_young_modulus(a.young_modulus, a.poisson_ratio, b.young_modulus, b.poisson_ratio),
           effective_shear_modulus(a.young_modulus, a.poisson_ratio, b.young_modulus, b.poisson_ratio),
           pair_restitution(a.restitution, b.restitution), a.no_tension || b.no_tension));
+  // One law per wall of the Scene: the [[wall]] entries, or the six box walls of a [specimen]
+  // (linear, from [walls], no restitution of their own).
   for (const MaterialSpec& a : spec.materials)
-    for (const WallSpec& w : spec.walls)
+    for (std::size_t k = 0; k < s.walls.size(); ++k) {
+      const WallSpec w = k < spec.walls.size() ? spec.walls[k] : WallSpec{};
       s.contact_laws.push_back(contact_law(
           a.contact == ContactLawSpec::hertz_mindlin,
           effective_young_modulus(a.young_modulus, a.poisson_ratio, w.young_modulus, w.poisson_ratio),
           effective_shear_modulus(a.young_modulus, a.poisson_ratio, w.young_modulus, w.poisson_ratio),
           pair_restitution(a.restitution, w.restitution), a.no_tension));
+    }
 }
 
 void add_bond(Scene& s, const SceneSpec& spec, Index i, Index j, int material) {

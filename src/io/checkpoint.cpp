@@ -223,6 +223,22 @@ void check_consistent(const Simulation& sim, const std::string& source) {
       bad("a bond of balls " + std::to_string(b.i) + ", " + std::to_string(b.j) + " or material " + std::to_string(b.material));
   for (const BreakRecord& b : sim.breaks)
     if (b.bond < 0 || std::size_t(b.bond) >= s.bonds.size()) bad("a break of bond " + std::to_string(b.bond));
+  if (!s.contact_laws.empty()) {  // format 4: the laws and each pair's law index
+    const std::size_t M = s.law_materials;
+    if (s.contact_laws.size() != M * M + M * s.walls.size()) bad("contact laws of another count than materials and walls");
+    if (s.material.size() != n) bad("a ball array of another length than the positions");
+    for (std::uint16_t m : s.material)
+      if (m >= M) bad("a ball of material " + std::to_string(m));
+    if (s.pair_extra.size() != s.pairs.size() || s.wall_pair_extra.size() != s.wall_pairs.size())
+      bad("contact-law states of another count than the pairs");
+    for (const auto* list : {&s.pair_extra, &s.wall_pair_extra})
+      for (const ContactExtra& x : *list)
+        if (x.law >= s.contact_laws.size()) bad("a contact of law " + std::to_string(x.law));
+    for (const ContactLaw& l : s.contact_laws)
+      if (l.model != ContactModel::linear && l.model != ContactModel::hertz_mindlin) bad("a contact law of unknown model");
+  } else if (!s.pair_extra.empty() || !s.wall_pair_extra.empty()) {
+    bad("contact-law states without contact laws");
+  }
   if (!sim.verlet.x_ref.empty() && sim.verlet.x_ref.size() != n) bad("Verlet references of another length");
   if (!sim.verlet.wall_ref.empty() && sim.verlet.wall_ref.size() != s.walls.size()) bad("Verlet wall references of another length");
 }

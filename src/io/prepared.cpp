@@ -61,6 +61,15 @@ std::vector<std::string> prepared_keys(const SceneSpec& spec, std::size_t last_s
     k.number(at + "kn", m.kn);
     k.number(at + "ks", m.ks);
     k.number(at + "friction", m.friction);
+    // The contact-law keys, only where they differ from their defaults, so that a state
+    // prepared before they existed still matches a scene that does not use them.
+    if (m.contact != ContactLawSpec::linear) {
+      k.text(at + "contact", "hertz_mindlin");
+      k.number(at + "young_modulus", m.young_modulus);
+      k.number(at + "poisson_ratio", m.poisson_ratio);
+    }
+    if (m.restitution) k.number(at + "restitution", *m.restitution);
+    if (m.no_tension) k.text(at + "no_tension", "true");
   }
   for (const BondMaterialSpec& m : spec.bond_materials) {
     const std::string at = "bond_material." + m.name + ".";
@@ -115,6 +124,11 @@ std::vector<std::string> prepared_keys(const SceneSpec& spec, std::size_t last_s
     k.number(at + "kn", x.kn);
     k.number(at + "ks", x.ks);
     k.number(at + "friction", x.friction);
+    if (x.young_modulus != 0.0) {
+      k.number(at + "young_modulus", x.young_modulus);
+      k.number(at + "poisson_ratio", x.poisson_ratio);
+    }
+    if (x.restitution) k.number(at + "restitution", *x.restitution);
   }
   for (std::size_t n = 0; n <= last_stage && n < spec.stages.size(); ++n) {
     const StageSpec& st = spec.stages[n];

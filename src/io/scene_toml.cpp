@@ -259,9 +259,9 @@ class SceneReader {
   }
 
   // What a Hertz-Mindlin scene cannot have: its stiffness depends on the overlap, so no critical
-  // time step follows from the scene (run.dt is required), and the servo walls of the
-  // isotropic and triaxial stages and the generated specimen set their gains and walls from
-  // linear stiffnesses.
+  // time step follows from the scene (run.dt is required), and the generated specimen's box
+  // walls and the servo stages that need them set their stiffnesses and gains from linear
+  // stiffnesses (a servo stage needs the specimen's walls, so refusing the specimen is enough).
   void check_hertz_mindlin(const Section& root) const {
     if (spec_.materials.empty() || spec_.materials[0].contact != ContactLawSpec::hertz_mindlin) return;
     if (!spec_.run.dt)
@@ -269,11 +269,10 @@ class SceneReader {
            "required with contact = 'hertz_mindlin': the contact stiffness grows with the overlap, so no "
            "critical time step follows from the scene",
            "a time step in s (> 0), a small fraction of the contact duration (for example 1/100 of it)");
-    for (const StageSpec& st : spec_.stages)
-      if (st.kind != StageKind::free)
-        fail(file_ + ":" + std::to_string(st.line), "stage." + st.name + ".kind",
-             "a servo stage with contact = 'hertz_mindlin' (the servo gain uses linear stiffnesses)",
-             "kind = 'free' stages with Hertz-Mindlin materials");
+    if (spec_.specimen)
+      fail(root.at(), "specimen",
+           "a generated [specimen] with contact = 'hertz_mindlin' (its box walls and servo stages use linear stiffnesses)",
+           "[[ball]] entries or [import] with Hertz-Mindlin materials");
   }
 
   void read_walls(const Section& root) {

@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <vector>
 
 #include "engine/scene_build.hpp"
+#include "io/checkpoint.hpp"
 #include "protocol/stages.hpp"
 #include "support/scene_builders.hpp"
 
@@ -125,4 +127,29 @@ TEST(Determinism, ContactLawPassesGiveTheLinearKernelsBits) {
   EXPECT_EQ(a.ledger.contact_released, b.ledger.contact_released);
   EXPECT_EQ(b.ledger.viscous, 0.0);
   EXPECT_GT(a.ledger.friction, 0.0);  // the run had sliding contacts
+}
+
+// A generated specimen whose material asks for dashpots: one contact law per ball material and
+// wall, the six box walls included, every pair's law within the table; and a checkpoint of the
+// run (format 4, the laws and each pair's state) is read back to the same state.
+TEST(Determinism, SpecimenWithDashpotsKeepsItsLawsAndCheckpoints) {
+  SceneSpec spec = small_specimen_spec(4, 0.03 * std::cbrt(4.0 / 562.0), true);
+  spec.materials[0].restitution = 0.5;
+  spec.stages.push_back(free_stage(200));
+  Simulation sim = build_simulation(spec);
+  ASSERT_EQ(sim.scene.contact_laws.size(), 1u + 6u);
+  for (int n = 0; n < 200; ++n) step(sim);
+  ASSERT_EQ(sim.scene.pair_extra.size(), sim.scene.pairs.size());
+  ASSERT_EQ(sim.scene.wall_pair_extra.size(), sim.scene.wall_pairs.size());
+  for (const ContactExtra& x : sim.scene.pair_extra) EXPECT_LT(x.law, sim.scene.contact_laws.size());
+  for (const ContactExtra& x : sim.scene.wall_pair_extra) EXPECT_LT(x.law, sim.scene.contact_laws.size());
+  EXPECT_GT(sim.ledger.viscous, 0.0);  // the dashpots worked
+  const Checkpoint c = parse_checkpoint(checkpoint_bytes("scene", "commit", sim, {}, {}), "v4.bin");
+  EXPECT_EQ(state_hash(c.sim.scene), state_hash(sim.scene));
+  EXPECT_EQ(c.sim.scene.pair_extra.size(), sim.scene.pair_extra.size());
+  EXPECT_EQ(c.sim.ledger.viscous, sim.ledger.viscous);
+  // Stepped on from the checkpoint, it stays the same run.
+  Simulation a = std::move(sim), b = c.sim;
+  for (int n = 0; n < 50; ++n) { step(a); step(b); }
+  EXPECT_EQ(state_hash(a.scene), state_hash(b.scene));
 }

@@ -554,3 +554,79 @@ TEST(SceneToml, ShearingServoCapFollowsThePlatens) {
   s = crumble::read_scene(scene, {"stage.shear.servo_max_speed=0.3"});
   EXPECT_EQ(s.stages[1].servo_max_speed, 0.3);
 }
+
+namespace crumble {
+namespace {
+
+// The Hertz-Mindlin scene of the examples parses: the law, the elastic constants, the rigid
+// plane (E = inf).
+TEST(SceneToml, HertzWallImpactParses) {
+  const SceneSpec s = read_scene(CRUMBLE_SOURCE_DIR "/scenes/hertz_wall_impact.toml");
+  ASSERT_EQ(s.materials.size(), 1u);
+  EXPECT_EQ(s.materials[0].contact, ContactLawSpec::hertz_mindlin);
+  EXPECT_EQ(s.materials[0].young_modulus, 7.0e10);
+  EXPECT_EQ(s.materials[0].poisson_ratio, 0.30);
+  EXPECT_FALSE(s.materials[0].restitution);
+  ASSERT_EQ(s.walls.size(), 1u);
+  EXPECT_TRUE(std::isinf(s.walls[0].young_modulus));
+  EXPECT_EQ(*s.run.dt, 3.658e-7);
+}
+
+// The contact-law keys and their refusals, each naming the file, line, key and what is allowed.
+TEST(SceneToml, ContactLawKeys) {
+  // A Hertz-Mindlin version of the ball scene: the material's and the wall's keys swapped.
+  auto hertz = [] {
+    Lines l = ball_scene();
+    replace(l, "kn = 4.0e6", "contact = \"hertz_mindlin\"");
+    replace(l, "ks = 4.0e6", "young_modulus = 7.0e10");
+    insert_after(l, line_of(l, "young_modulus = 7.0e10"), "poisson_ratio = 0.3");
+    const int w = line_of(l, "[[wall]]");
+    replace(l, "kn = 4.0e6", "young_modulus = \"rigid\"", w);
+    replace(l, "ks = 4.0e6", "poisson_ratio = 0.0", w);
+    return l;
+  };
+  EXPECT_NO_THROW(read_scene_text(text_of(hertz()), "t.toml"));
+  Lines l = hertz();
+  int n = insert_after(l, line_of(l, "poisson_ratio = 0.3"), "kn = 4.0e6");
+  expect_error(l, at(n), "material.glass.kn", {"given for a material with contact = 'hertz_mindlin'", "young_modulus"});
+  l = hertz();
+  n = replace(l, "poisson_ratio = 0.3", "poisson_ratio = 0.5");
+  expect_error(l, at(n), "material.glass.poisson_ratio", {"[0, 0.5)"});
+  l = hertz();
+  n = replace(l, "young_modulus = \"rigid\"", "young_modulus = \"stiff\"");
+  expect_error(l, at(n), "wall.floor.young_modulus", {"'stiff'", "\"rigid\""});
+  l = hertz();
+  n = insert_after(l, line_of(l, "poisson_ratio = 0.0"), "kn = 4.0e6");
+  expect_error(l, at(n), "wall.floor.kn", {"while the materials use contact = 'hertz_mindlin'"});
+  l = hertz();
+  n = insert_after(l, line_of(l, "friction = 0.5"), "no_tension = true");
+  expect_error(l, at(n), "material.glass.no_tension", {"without restitution"});
+  l = hertz();
+  n = insert_after(l, line_of(l, "friction = 0.5"), "restitution = 0.0");
+  expect_error(l, at(n), "material.glass.restitution", {"(0, 1]"});
+  l = hertz();
+  replace(l, "dt = 1.0e-8", "dt_safety = 0.5");
+  expect_error(l, at(1), "run.dt", {"required with contact = 'hertz_mindlin'"});
+  // A generated specimen cannot be Hertz-Mindlin (its box walls and servo stages are linear).
+  Lines sp = specimen_scene();
+  replace(sp, "kn = 4.0e6", "contact = \"hertz_mindlin\"");
+  replace(sp, "ks = 4.0e6", "young_modulus = 7.0e10");
+  insert_after(sp, line_of(sp, "young_modulus = 7.0e10"), "poisson_ratio = 0.3");
+  sp.insert(sp.begin(), {"[run]", "dt = 1.0e-8"});
+  expect_error(sp, at(1), "specimen", {"generated [specimen] with contact = 'hertz_mindlin'"});
+  // Two materials of different laws.
+  l = hertz();
+  n = line_of(l, "[[bond_material]]");
+  for (const char* line : {"[[material]]", "name = \"steel\"", "density = 7800.0", "kn = 1.0e7", "ks = 1.0e7",
+                           "friction = 0.3"})
+    insert_after(l, n - 1, line), ++n;
+  expect_error(l, at(line_of(l, "name = \"steel\"") - 1), "material.steel.contact", {"while material 'glass' uses the other law"});
+  // A linear material with a restitution is a linear law with dashpots: accepted.
+  l = ball_scene();
+  insert_after(l, line_of(l, "friction = 0.5"), "restitution = 0.5");
+  const SceneSpec s = read_scene_text(text_of(l), "t.toml");
+  EXPECT_EQ(*s.materials[0].restitution, 0.5);
+}
+
+}  // namespace
+}  // namespace crumble

@@ -77,9 +77,10 @@ TEST(ChungOoi, Test2ElasticNormalImpactOnARigidPlane) {
 
 // Test 3: a sphere, R = 2.5 mm, hits a rigid plane at 3.9 m/s with an input coefficient of
 // restitution e. Reference: the rebound speed ratio equals e. The Hertz-Mindlin dashpot of
-// Tsuji et al. (MODEL (62)) is the commonly used approximation of that; criterion, set before
-// the run: |e_out - e| <= 0.03 for e from 0.2 to 1, the dashpot allowed to pull (as in the
-// relation's derivation).
+// Tsuji et al. (MODEL (62)) is the commonly used approximation of that; criterion: |e_out - e|
+// <= 2e-3 for e from 0.2 to 1, the dashpot allowed to pull (as in the relation's derivation).
+// (Set at 0.03 before the first run, which showed 1e-4; 2e-3 keeps room for the relation's own
+// approximation and still fails a dashpot without Tsuji's sqrt(5/6), off by 0.03.)
 TEST(ChungOoi, Test3NormalImpactWithARestitutionCoefficient) {
   for (const Material& m : {kAlOxide, kCastIron})
     for (double e : {0.2, 0.4, 0.6, 0.8, 1.0}) {
@@ -98,8 +99,8 @@ TEST(ChungOoi, Test3NormalImpactWithARestitutionCoefficient) {
       EXPECT_NEAR(seen.sim.ledger.viscous, E0 * (1.0 - e_out * e_out), 1e-5 * E0) << m.name << " e = " << e;
       EXPECT_LT(std::abs(seen.sim.ledger.residual()), 1e-5 * E0) << m.name << " e = " << e;
       report(std::string("test 3, ") + m.name + ": rebound ratio at e = " + std::to_string(e).substr(0, 3), e, e_out,
-             0.03, false);
-      EXPECT_NEAR(e_out, e, 0.03) << m.name << " e = " << e;
+             2e-3, false);
+      EXPECT_NEAR(e_out, e, 2e-3) << m.name << " e = " << e;
     }
 }
 
