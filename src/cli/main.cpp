@@ -97,7 +97,8 @@ void print_plan(const SceneSpec& spec, const Simulation& sim, const BuildReport&
                 100.0 * rep.max_ball_overlap_rel);
   }
   const double dtc = critical_time_step(s);
-  std::printf("dt_crit      %.6g s\n", dtc);
+  if (std::isfinite(dtc)) std::printf("dt_crit      %.6g s\n", dtc);
+  else std::printf("dt_crit      none (Hertz-Mindlin contacts stiffen with the overlap; run.dt sets the step)\n");
   std::printf("dt           %.6g s (%s)\n", s.dt, spec.run.dt ? "fixed by run.dt" : "run.dt_safety * dt_crit");
   for (const StageSpec& st : spec.stages) {
     std::printf("stage        %-12s %-9s", st.name.c_str(), kind_name(st.kind));

@@ -2,6 +2,7 @@
 #include "engine/divergence_checks.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/number_text.hpp"
 #include "engine/engine.hpp"
@@ -10,11 +11,19 @@ namespace crumble::divergence {
 
 std::string num(double v) { return short_text(v, 3); }
 
+namespace {
+// " = X dt_crit" where the critical time step is defined (not for Hertz-Mindlin contacts).
+std::string dt_crit_ratio(const Scene& s) {
+  const double dtc = critical_time_step(s);
+  return std::isfinite(dtc) ? " = " + num(s.dt / dtc) + " dt_crit" : "";
+}
+}  // namespace
+
 [[noreturn]] void diverged(const Scene& s, DivergenceCause cause, Index ball,
                            const std::string& what, const char* remedy) {
   throw Diverged("diverged at step " + std::to_string(s.step) + ": " +
                      (ball >= 0 ? "ball " + std::to_string(ball) + " " : "") + what + " (dt = " +
-                     num(s.dt) + " s = " + num(s.dt / critical_time_step(s)) + " dt_crit); " + remedy,
+                     num(s.dt) + " s" + dt_crit_ratio(s) + "); " + remedy,
                  cause, s.step, ball);
 }
 
