@@ -33,21 +33,26 @@ FrameSeries::FrameSeries(const std::string& dir, bool contacts,
 
 namespace {
 
-// The ball-ball contacts touching at this step (MODEL section 2): sliding where |Fs| has reached
-// mu Fn; the slip rescaling leaves |Fs| within a few ulp of the limit, hence the 1e-9 margin.
+// The ball-ball contacts touching at this step (MODEL section 2): the forces the balls feel,
+// springs plus dashpots where the scene has them (MODEL (63)); sliding where the spring's |Fs|
+// has reached mu times the normal force (the slip rescaling leaves it within a few ulp of the
+// limit, hence the 1e-9 margin).
 ContactFrameData contact_network(const Scene& s) {
   ContactFrameData c;
   c.step = s.step;
   c.time = s.time;
   c.x = &s.x;
-  for (const Pair& p : s.pairs) {
+  const bool laws = !s.pair_extra.empty();
+  for (std::size_t k = 0; k < s.pairs.size(); ++k) {
+    const Pair& p = s.pairs[k];
     if (!p.state.active) continue;
-    const double Fs = p.state.Fs.norm();
+    const double Fn = laws ? p.state.Fn + s.pair_extra[k].Fdn : p.state.Fn;
+    const double Fs = laws ? (p.state.Fs + s.pair_extra[k].Fds).norm() : p.state.Fs.norm();
     c.i.push_back(p.i);
     c.j.push_back(p.j);
-    c.normal_force.push_back(p.state.Fn);
+    c.normal_force.push_back(Fn);
     c.shear_force.push_back(Fs);
-    c.sliding.push_back(Fs >= p.law.mu * p.state.Fn * (1.0 - 1e-9) && p.state.Fn > 0.0 ? 1 : 0);
+    c.sliding.push_back(p.state.Fs.norm() >= p.law.mu * Fn * (1.0 - 1e-9) && Fn > 0.0 ? 1 : 0);
     c.same_agglomerate.push_back(p.same_agglomerate ? 1 : 0);
   }
   return c;

@@ -13,7 +13,9 @@
 #include <vtkPolyData.h>
 #include <vtkXMLPolyDataReader.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <optional>
 #include <fstream>
 #include <set>
 #include <utility>
@@ -35,8 +37,10 @@ vtkSmartPointer<vtkPolyData> read(const std::string& path) {
 }
 
 // A specimen pressed together: the agglomerates pushed towards the centre so they touch.
-Simulation pressed_specimen() {
-  Simulation sim = build_simulation(test::small_specimen_spec(12, 8.33e-3, true));
+Simulation pressed_specimen(std::optional<double> restitution = std::nullopt) {
+  SceneSpec spec = test::small_specimen_spec(12, 8.33e-3, true);
+  spec.materials[0].restitution = restitution;
+  Simulation sim = build_simulation(spec);
   const Vec3 centre = Vec3::Constant(0.5 * 8.33e-3);
   for (std::size_t a = 0; a < sim.scene.size(); ++a) sim.scene.v[a] = 2.0 * (centre - sim.scene.x[a]);
   for (int n = 0; n < 400; ++n) step(sim);
@@ -167,4 +171,35 @@ TEST(FrameContacts, BadInputIsNamed) {
   c.j = {1};
   EXPECT_EQ(message(), "(no error)");
   EXPECT_TRUE(std::filesystem::exists(path));
+}
+
+// With dashpots the network carries the forces the balls feel, spring plus dashpot (MODEL (63)),
+// and the whole tangential force stays within the Coulomb limit of that normal force.
+TEST(FrameContacts, WithDashpotsTheForcesIncludeThem) {
+  Simulation sim = pressed_specimen(0.3);
+  const Scene& s = sim.scene;
+  ASSERT_FALSE(s.pair_extra.empty());
+  const std::string dir = CRUMBLE_BINARY_DIR "/test_frame_contacts_dashpots";
+  std::filesystem::remove_all(dir);
+  FrameSeries frames(dir, true);
+  frames.write(s, scene_fragments(s));
+  const auto pd = read(dir + "/frames/contacts_" + std::string(frame_file_name(s.step)).substr(6));
+  vtkDataArray* bi = pd->GetCellData()->GetArray("ball_i");
+  vtkDataArray* bj = pd->GetCellData()->GetArray("ball_j");
+  vtkDataArray* Fn = pd->GetCellData()->GetArray("normal_force");
+  vtkDataArray* Fs = pd->GetCellData()->GetArray("shear_force");
+  ASSERT_TRUE(bi && bj && Fn && Fs);
+  int damped = 0;
+  for (vtkIdType k = 0; k < pd->GetNumberOfCells(); ++k) {
+    const Index i = Index(bi->GetTuple1(k)), j = Index(bj->GetTuple1(k));
+    std::size_t q = 0;
+    while (s.pairs[q].i != i || s.pairs[q].j != j) ++q;
+    const ContactExtra& x = s.pair_extra[q];
+    EXPECT_EQ(Fn->GetTuple1(k), s.pairs[q].state.Fn + x.Fdn);
+    EXPECT_EQ(Fs->GetTuple1(k), (s.pairs[q].state.Fs + x.Fds).norm());
+    // 1e-9: the cut of the shear dashpot leaves the sum within rounding of the limit.
+    EXPECT_LE(Fs->GetTuple1(k), s.pairs[q].law.mu * std::max(0.0, Fn->GetTuple1(k)) * (1.0 + 1e-9) + 1e-300);
+    damped += x.Fdn != 0.0;
+  }
+  EXPECT_GT(damped, 0);  // the dashpots act on these fast contacts
 }
