@@ -113,7 +113,7 @@ void add_contact_laws(Scene& s, const SceneSpec& spec) {
           a.contact == ContactLawSpec::hertz_mindlin,
           effective_young_modulus(a.young_modulus, a.poisson_ratio, w.young_modulus, w.poisson_ratio),
           effective_shear_modulus(a.young_modulus, a.poisson_ratio, w.young_modulus, w.poisson_ratio),
-          pair_restitution(a.restitution, w.restitution), a.no_tension));
+          pair_restitution(a.restitution, w.restitution), a.no_tension || w.no_tension));
     }
 }
 

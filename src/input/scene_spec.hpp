@@ -85,6 +85,7 @@ struct WallSpec {
   double young_modulus = 0.0;  // Pa
   double poisson_ratio = 0.0;
   std::optional<double> restitution;  // (0, 1], the pair takes the smaller with the ball's
+  bool no_tension = false;            // its dashpots never pull (either body's flag sets it)
   int line = 0;
 };
 

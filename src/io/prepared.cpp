@@ -129,6 +129,7 @@ std::vector<std::string> prepared_keys(const SceneSpec& spec, std::size_t last_s
       k.number(at + "poisson_ratio", x.poisson_ratio);
     }
     if (x.restitution) k.number(at + "restitution", *x.restitution);
+    if (x.no_tension) k.text(at + "no_tension", "true");
   }
   for (std::size_t n = 0; n <= last_stage && n < spec.stages.size(); ++n) {
     const StageSpec& st = spec.stages[n];

@@ -33,7 +33,7 @@ const Keys kNamedArrays = {"material", "bond_material", "ball", "bond", "wall", 
 const Keys kBallKeys = {"material", "position", "radius", "velocity",
                         "angular_velocity", "fixed", "force", "moment"};
 const Keys kWallKeys = {"name", "point", "normal", "velocity", "kn", "ks", "young_modulus", "poisson_ratio",
-                        "friction", "restitution"};
+                        "friction", "restitution", "no_tension"};
 // Poisson's ratio of an isotropic elastic solid whose bulk modulus stays positive: [0, 0.5).
 constexpr Range kPoisson{0, 0.5, false, true};
 const Keys kStageKeys = {"name", "kind", "duration", "steps", "confining_stress", "friction",
@@ -318,6 +318,9 @@ class SceneReader {
       }
       w.friction = s.number("friction", kNonNegative);
       w.restitution = s.opt_number("restitution", kUpperUnit);
+      if (const toml::node* n = s.find("no_tension"); n && !w.restitution)
+        s.fail_at(*n, "no_tension", "given without restitution (no dashpot to limit)", "only together with restitution");
+      w.no_tension = s.boolean("no_tension", w.no_tension);
       w.line = s.line();
       spec_.walls.push_back(w);
     }

@@ -621,6 +621,15 @@ TEST(SceneToml, ContactLawKeys) {
                            "friction = 0.3"})
     insert_after(l, n - 1, line), ++n;
   expect_error(l, at(line_of(l, "name = \"steel\"") - 1), "material.steel.contact", {"while material 'glass' uses the other law"});
+  l = hertz();
+  n = insert_after(l, line_of(l, "poisson_ratio = 0.0"), "no_tension = true");
+  expect_error(l, at(n), "wall.floor.no_tension", {"without restitution"});
+  l = hertz();
+  n = insert_after(l, line_of(l, "poisson_ratio = 0.0"), "restitution = 0.5");
+  insert_after(l, n, "no_tension = true");
+  const SceneSpec walled = read_scene_text(text_of(l), "t.toml");
+  EXPECT_EQ(*walled.walls[0].restitution, 0.5);
+  EXPECT_TRUE(walled.walls[0].no_tension);
   // A linear material with a restitution is a linear law with dashpots: accepted.
   l = ball_scene();
   insert_after(l, line_of(l, "friction = 0.5"), "restitution = 0.5");
