@@ -207,3 +207,25 @@ TEST(Analytic, LinearDashpotsReboundWithTheRestitution) {
     }
   }
 }
+
+// A pair's dashpots keep from pulling when either body says so: the wall's no_tension reaches
+// the ball-wall law, and the pair takes the smaller restitution (here the ball's).
+TEST(Analytic, WallNoTensionAndTheSmallerRestitutionReachTheLaw) {
+  SceneSpec s;
+  s.path = "<wall law>";
+  s.run.dt = 1e-7;
+  MaterialSpec m = linear_material("glass", 0.0);
+  m.restitution = 0.4;
+  s.materials = {m};
+  s.balls = {ball({0, 0, 1e-3}, 1e-3)};
+  WallSpec w = wall("floor", {0, 0, 0}, {0, 0, 1}, 0.0);
+  w.restitution = 0.8;
+  w.no_tension = true;
+  s.walls = {w};
+  s.stages = {free_stage(1)};
+  const Simulation sim = build_simulation(s);
+  ASSERT_EQ(sim.scene.contact_laws.size(), 2u);  // ball-ball, ball-wall
+  EXPECT_FALSE(sim.scene.contact_laws[0].no_tension);
+  EXPECT_TRUE(sim.scene.contact_laws[1].no_tension);
+  EXPECT_EQ(sim.scene.contact_laws[1].zeta, damping_ratio(0.4));
+}
