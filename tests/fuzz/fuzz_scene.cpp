@@ -39,10 +39,20 @@ void check_accepted(const SceneSpec& s) {
   require(s.run.dt_safety > 0 && s.run.dt_safety <= 1, "dt_safety in (0, 1]");
   require(s.run.local_damping >= 0 && s.run.local_damping < 1, "local_damping in [0, 1)");
   require(finite(s.run.gravity), "finite gravity");
-  for (const MaterialSpec& m : s.materials)
-    require(m.density > 0 && m.kn > 0 && m.ks > 0 && m.friction >= 0 && std::isfinite(m.density) &&
-                std::isfinite(m.kn) && std::isfinite(m.ks) && std::isfinite(m.friction),
+  for (const MaterialSpec& m : s.materials) {
+    require(m.density > 0 && m.friction >= 0 && std::isfinite(m.density) && std::isfinite(m.friction),
             "material values finite and in range");
+    require(m.contact == s.materials[0].contact, "one contact law per scene");
+    if (m.contact == ContactLawSpec::linear)
+      require(m.kn > 0 && m.ks > 0 && std::isfinite(m.kn) && std::isfinite(m.ks), "linear stiffnesses finite and > 0");
+    else
+      require(m.young_modulus > 0 && std::isfinite(m.young_modulus) && m.poisson_ratio >= 0 && m.poisson_ratio < 0.5,
+              "Hertz-Mindlin constants finite and in range");
+    require(!m.restitution || (*m.restitution > 0 && *m.restitution <= 1), "restitution in (0, 1]");
+    require(!m.no_tension || m.restitution, "no_tension only with restitution");
+  }
+  if (!s.materials.empty() && s.materials[0].contact == ContactLawSpec::hertz_mindlin)
+    require(s.run.dt && !s.specimen, "Hertz-Mindlin: run.dt given, no specimen");
   for (const BallSpec& b : s.balls) {
     require(index_in(b.material, s.materials), "ball material index");
     require(std::isfinite(b.radius) && b.radius > 0, "ball radius finite and > 0");
@@ -60,6 +70,10 @@ void check_accepted(const SceneSpec& s) {
     const double n = std::sqrt(w.normal[0] * w.normal[0] + w.normal[1] * w.normal[1] + w.normal[2] * w.normal[2]);
     require(std::abs(n - 1.0) < 1e-12, "unit wall normal");  // normalised: a few ulps off at most
     require(finite(w.point) && finite(w.velocity), "wall vectors finite");
+    require(!w.restitution || (*w.restitution > 0 && *w.restitution <= 1), "wall restitution in (0, 1]");
+    if (!s.materials.empty() && s.materials[0].contact == ContactLawSpec::hertz_mindlin)
+      require(w.young_modulus > 0 && w.poisson_ratio >= 0 && w.poisson_ratio < 0.5,
+              "wall elastic constants in range (E = inf: rigid)");
   }
   if (s.specimen) {
     const SpecimenSpec& sp = *s.specimen;
