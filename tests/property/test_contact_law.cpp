@@ -10,21 +10,15 @@
 
 #include "core/portable_log.hpp"
 #include "physics/contact_law.hpp"
+#include "support/rc_generators.hpp"
 
 using namespace crumble;
 
 namespace {
 
-rc::Gen<double> in_range(double lo, double hi) {
-  return rc::gen::map(rc::gen::inRange<std::int64_t>(0, 1 << 30), [lo, hi](std::int64_t k) {
-    return lo + (hi - lo) * double(k) / double(1 << 30);
-  });
-}
-rc::Gen<Vec3> vec_in(double a) {
-  return rc::gen::apply([](double x, double y, double z) { return Vec3(x, y, z); },
-                        in_range(-a, a), in_range(-a, a), in_range(-a, a));
-}
-Vec3 unit(const Vec3& v) { return v.norm() > 1e-3 ? v.normalized() : Vec3(1, 0, 0); }
+using test::in_range;
+using test::unit;
+using test::vec_in;
 bool same_bits(const Vec3& a, const Vec3& b) { return std::memcmp(a.data(), b.data(), sizeof(double) * 3) == 0; }
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 

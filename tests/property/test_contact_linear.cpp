@@ -9,24 +9,15 @@
 #include "core/lanes_avx512.hpp"
 #include "physics/contact_linear.hpp"
 #include "physics/damping_local.hpp"
+#include "support/rc_generators.hpp"
 
 using namespace crumble;
 
 namespace {
 
-// Doubles in [lo, hi] from a 32-bit integer, so shrinking stays in range.
-rc::Gen<double> in_range(double lo, double hi) {
-  return rc::gen::map(rc::gen::inRange<std::int64_t>(0, 1 << 30), [lo, hi](std::int64_t k) {
-    return lo + (hi - lo) * double(k) / double(1 << 30);
-  });
-}
-
-rc::Gen<Vec3> vec_in(double a) {
-  return rc::gen::apply([](double x, double y, double z) { return Vec3(x, y, z); },
-                        in_range(-a, a), in_range(-a, a), in_range(-a, a));
-}
-
-Vec3 unit(const Vec3& v) { return v.norm() > 1e-3 ? v.normalized() : Vec3(1, 0, 0); }
+using test::in_range;
+using test::unit;
+using test::vec_in;
 
 // A valid overlapping pair: radii 0.2-0.6 mm, overlap up to 2% of the smaller radius,
 // velocities up to 0.1 m/s, spins up to 100 rad/s (v at n-1/2).

@@ -31,6 +31,9 @@ constexpr Material kCastIron{"cast iron", 1.0e11, 0.25, 7000.0};
 constexpr Material kAlAlloy{"Al alloy", 7.0e10, 0.33, 2700.0};  // tests 4, 6, 7
 
 
+// kg, the mass of a sphere of radius R (m) of material m.
+inline double sphere_mass(const Material& m, double R) { return m.rho * 4.0 / 3.0 * std::numbers::pi * R * R * R; }
+
 inline MaterialSpec material(const Material& m, double friction, std::optional<double> e = std::nullopt,
                       bool no_tension = false) {
   MaterialSpec s;

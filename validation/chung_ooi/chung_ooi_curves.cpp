@@ -22,7 +22,6 @@ std::FILE* open(const std::string& path, const char* header) {
   std::fprintf(f, "%s\n", header);
   return f;
 }
-double ball_mass(const Material& m, double R) { return m.rho * 4.0 / 3.0 * std::numbers::pi * R * R * R; }
 
 }  // namespace
 
@@ -38,7 +37,7 @@ int main(int argc, char** argv) {
     std::FILE* f = open(dir + "/force_time.csv", "test,material,t,overlap,force,hertz_force,hertz_duration");
     for (const Material& m : {kGlass, kLimestone}) {
       const double R = 0.010, v = 10.0, E_star = m.E / (2.0 * (1.0 - m.nu * m.nu));
-      const HertzImpact h = hertz_impact(E_star, R / 2, ball_mass(m, R) / 2, 2 * v);
+      const HertzImpact h = hertz_impact(E_star, R / 2, sphere_mass(m, R) / 2, 2 * v);
       const SceneSpec spec = impact_scene(material(m, 0.35), {ball({0, 0, 0}, R, {v, 0, 0}), ball({2 * R, 0, 0}, R, {-v, 0, 0})},
                                           h.duration / 2000.0);
       run_impact(build_simulation(spec), false, 10000, [&](double t, double Un, double F) {
@@ -47,7 +46,7 @@ int main(int argc, char** argv) {
     }
     for (const Material& m : {kAlAlloy2, kMgAlloy}) {
       const double R = 0.1, v = 0.2;
-      const HertzImpact h = hertz_impact(m.E / (1.0 - m.nu * m.nu), R, ball_mass(m, R), v);
+      const HertzImpact h = hertz_impact(m.E / (1.0 - m.nu * m.nu), R, sphere_mass(m, R), v);
       SceneSpec spec = impact_scene(material(m, 0.0), {ball({0, 0, R}, R, {0, 0, -v})}, h.duration / 2000.0);
       spec.walls = {rigid_floor(0.0, std::nullopt)};
       run_impact(build_simulation(spec), true, 10000, [&](double t, double Un, double F) {
@@ -61,7 +60,7 @@ int main(int argc, char** argv) {
     for (const Material& m : {kAlOxide, kCastIron})
       for (int k = 1; k <= 20; ++k) {
         const double e = 0.05 * k, R = 0.0025, v = 3.9;
-        const HertzImpact h = hertz_impact(m.E / (1.0 - m.nu * m.nu), R, ball_mass(m, R), v);
+        const HertzImpact h = hertz_impact(m.E / (1.0 - m.nu * m.nu), R, sphere_mass(m, R), v);
         SceneSpec spec = impact_scene(material(m, 0.0, e), {ball({0, 0, R}, R, {0, 0, -v})}, h.duration / 2000.0);
         spec.walls = {rigid_floor(0.0, std::nullopt)};
         const Seen seen = run_impact(build_simulation(spec), true, 40000);
@@ -76,7 +75,7 @@ int main(int argc, char** argv) {
       for (int deg = 5; deg <= 85; deg += 5) {
         const double R = 0.0025, v = 3.9, mu = 0.092, theta = deg * std::numbers::pi / 180.0;
         const double vt = v * std::sin(theta), vn = v * std::cos(theta);
-        const HertzImpact h = hertz_impact(m.E / (1.0 - m.nu * m.nu), R, ball_mass(m, R), vn);
+        const HertzImpact h = hertz_impact(m.E / (1.0 - m.nu * m.nu), R, sphere_mass(m, R), vn);
         SceneSpec spec = impact_scene(material(m, mu, 0.98, true), {ball({0, 0, R}, R, {vt, 0, -vn})}, h.duration / 2000.0);
         spec.walls = {rigid_floor(mu, std::nullopt)};
         const Seen seen = run_impact(build_simulation(spec), true, 40000);
@@ -93,7 +92,7 @@ int main(int argc, char** argv) {
     f = open(dir + "/spin.csv", "theta_deg,e_n,x,beta");
     for (int deg = 5; deg <= 85; deg += 5) {
       const double R = 0.1, vn = 0.2, mu = 0.4, w = vn * std::tan(deg * std::numbers::pi / 180.0) / R;
-      const HertzImpact h = hertz_impact(kAlAlloy.E / (1.0 - kAlAlloy.nu * kAlAlloy.nu), R, ball_mass(kAlAlloy, R), vn);
+      const HertzImpact h = hertz_impact(kAlAlloy.E / (1.0 - kAlAlloy.nu * kAlAlloy.nu), R, sphere_mass(kAlAlloy, R), vn);
       SceneSpec spec = impact_scene(material(kAlAlloy, mu, 0.5, true), {ball({0, 0, R}, R, {0, 0, -vn}, {0, w, 0})},
                                     h.duration / 2000.0);
       spec.walls = {rigid_floor(mu, std::nullopt)};

@@ -23,6 +23,16 @@ void report(const std::string& quantity, double expected, double observed, doubl
               expected, observed, relative ? "rel." : "abs.", err, tol);
 }
 
+// Tests 1 and 2: the largest overlap (m), force (N) and the contact duration (s) within 0.5%.
+void expect_hertz_impact(const std::string& name, double overlap, double force, double duration, const Seen& seen) {
+  report(name + ": largest overlap (m)", overlap, seen.overlap, 5e-3);
+  report(name + ": largest force (N)", force, seen.force, 5e-3);
+  report(name + ": contact duration (s)", duration, seen.duration, 5e-3);
+  EXPECT_NEAR(seen.overlap / overlap, 1.0, 5e-3) << name;
+  EXPECT_NEAR(seen.force / force, 1.0, 5e-3) << name;
+  EXPECT_NEAR(seen.duration / duration, 1.0, 5e-3) << name;
+}
+
 }  // namespace
 
 // Test 1: two identical spheres, R = 10 mm, meet head-on at 10 m/s each, elastic (no dashpot).
@@ -34,18 +44,13 @@ TEST(ChungOoi, Test1ElasticNormalImpactOfTwoSpheres) {
   for (const Case& c : {Case{kGlass, 274.1e-6, 10697.0, 40.3e-6}, Case{kLimestone, 368.3e-6, 7108.0, 54.2e-6}}) {
     const double R = 0.010, v = 10.0;
     const double E_star = c.m.E / (2.0 * (1.0 - c.m.nu * c.m.nu));
-    const double m = c.m.rho * 4.0 / 3.0 * std::numbers::pi * R * R * R;
+    const double m = sphere_mass(c.m, R);
     const HertzImpact h = hertz_impact(E_star, R / 2.0, m / 2.0, 2.0 * v);
     const SceneSpec spec = impact_scene(material(c.m, 0.35), {ball({0, 0, 0}, R, {v, 0, 0}), ball({2 * R, 0, 0}, R, {-v, 0, 0})},
                                         h.duration / 2000.0);
     const Seen seen = run_impact(build_simulation(spec), false, 10000);
     const std::string name = std::string("test 1, ") + c.m.name;
-    report(name + ": largest overlap (m)", c.overlap, seen.overlap, 5e-3);
-    report(name + ": largest force (N)", c.force, seen.force, 5e-3);
-    report(name + ": contact duration (s)", c.duration, seen.duration, 5e-3);
-    EXPECT_NEAR(seen.overlap / c.overlap, 1.0, 5e-3) << name;
-    EXPECT_NEAR(seen.force / c.force, 1.0, 5e-3) << name;
-    EXPECT_NEAR(seen.duration / c.duration, 1.0, 5e-3) << name;
+    expect_hertz_impact(name, c.overlap, c.force, c.duration, seen);
     // Elastic: the balls leave with their speed (the ledger's residual is what is left of it).
     EXPECT_NEAR(seen.sim.scene.v[1].x() / v, 1.0, 1e-6) << name << ": rebound speed (no dashpot, no slip: only the "
                                                           "O(dt^2) error of the nonlinear spring's trapezoid)";
@@ -59,19 +64,14 @@ TEST(ChungOoi, Test1ElasticNormalImpactOfTwoSpheres) {
 TEST(ChungOoi, Test2ElasticNormalImpactOnARigidPlane) {
   struct Case { Material m; double overlap, force, duration; };
   const double R = 0.1, v = 0.2;
-  const double m_mg = kMgAlloy.rho * 4.0 / 3.0 * std::numbers::pi * R * R * R;
+  const double m_mg = sphere_mass(kMgAlloy, R);
   const HertzImpact mg = hertz_impact(kMgAlloy.E / (1.0 - kMgAlloy.nu * kMgAlloy.nu), R, m_mg, v);
   for (const Case& c : {Case{kAlAlloy2, 49.7e-6, 11370.0, 731.6e-6}, Case{kMgAlloy, mg.overlap, 7233.0, mg.duration}}) {
     SceneSpec spec = impact_scene(material(c.m, 0.0), {ball({0, 0, R}, R, {0, 0, -v})}, c.duration / 2000.0);
     spec.walls = {rigid_floor(0.0, std::nullopt)};
     const Seen seen = run_impact(build_simulation(spec), true, 10000);
     const std::string name = std::string("test 2, ") + c.m.name;
-    report(name + ": largest overlap (m)", c.overlap, seen.overlap, 5e-3);
-    report(name + ": largest force (N)", c.force, seen.force, 5e-3);
-    report(name + ": contact duration (s)", c.duration, seen.duration, 5e-3);
-    EXPECT_NEAR(seen.overlap / c.overlap, 1.0, 5e-3) << name;
-    EXPECT_NEAR(seen.force / c.force, 1.0, 5e-3) << name;
-    EXPECT_NEAR(seen.duration / c.duration, 1.0, 5e-3) << name;
+    expect_hertz_impact(name, c.overlap, c.force, c.duration, seen);
   }
 }
 
@@ -85,7 +85,7 @@ TEST(ChungOoi, Test3NormalImpactWithARestitutionCoefficient) {
   for (const Material& m : {kAlOxide, kCastIron})
     for (double e : {0.2, 0.4, 0.6, 0.8, 1.0}) {
       const double R = 0.0025, v = 3.9;
-      const double mass = m.rho * 4.0 / 3.0 * std::numbers::pi * R * R * R;
+      const double mass = sphere_mass(m, R);
       const HertzImpact h = hertz_impact(m.E / (1.0 - m.nu * m.nu), R, mass, v);
       SceneSpec spec = impact_scene(material(m, 0.0, e), {ball({0, 0, R}, R, {0, 0, -v})}, h.duration / 2000.0);
       spec.walls = {rigid_floor(0.0, std::nullopt)};
@@ -116,7 +116,7 @@ TEST(ChungOoi, Test4ObliqueImpactInGrossSliding) {
     for (double deg : {45.0, 55.0, 65.0, 75.0, 85.0}) {
       const double R = 0.0025, v = 3.9, mu = 0.092, theta = deg * std::numbers::pi / 180.0;
       const double vt = v * std::sin(theta), vn = v * std::cos(theta);
-      const double mass = m.rho * 4.0 / 3.0 * std::numbers::pi * R * R * R;
+      const double mass = sphere_mass(m, R);
       const HertzImpact h = hertz_impact(m.E / (1.0 - m.nu * m.nu), R, mass, vn);
       SceneSpec spec = impact_scene(material(m, mu, 0.98, true), {ball({0, 0, R}, R, {vt, 0, -vn})}, h.duration / 2000.0);
       spec.walls = {rigid_floor(mu, std::nullopt)};
@@ -142,7 +142,7 @@ TEST(ChungOoi, Test4ObliqueImpactInGrossSliding) {
 TEST(ChungOoi, Test7TwoSpinningSpheresWithoutRelativeSlip) {
   for (double w : {0.175, 2.0, 22.9}) {
     const double R = 0.1, v = 0.2;
-    const double mass = kAlAlloy.rho * 4.0 / 3.0 * std::numbers::pi * R * R * R;
+    const double mass = sphere_mass(kAlAlloy, R);
     const HertzImpact h = hertz_impact(kAlAlloy.E / (2.0 * (1.0 - kAlAlloy.nu * kAlAlloy.nu)), R / 2, mass / 2, 2 * v);
     const SceneSpec spec = impact_scene(material(kAlAlloy, 0.4, 0.5),
                                         {ball({0, 0, 0}, R, {v, 0, 0}, {0, 0, w}), ball({2 * R, 0, 0}, R, {-v, 0, 0}, {0, 0, -w})},
@@ -171,7 +171,7 @@ TEST(ChungOoi, Test6SpinningSphereOnARigidPlaneInGrossSliding) {
   for (double deg : {70.0, 75.0, 80.0, 85.0}) {
     const double R = 0.1, vn = 0.2, mu = 0.4, tan_theta = std::tan(deg * std::numbers::pi / 180.0);
     const double w = vn * tan_theta / R;
-    const double mass = kAlAlloy.rho * 4.0 / 3.0 * std::numbers::pi * R * R * R;
+    const double mass = sphere_mass(kAlAlloy, R);
     const HertzImpact h = hertz_impact(kAlAlloy.E / (1.0 - kAlAlloy.nu * kAlAlloy.nu), R, mass, vn);
     SceneSpec spec = impact_scene(material(kAlAlloy, mu, 0.5, true), {ball({0, 0, R}, R, {0, 0, -vn}, {0, w, 0})},
                                   h.duration / 2000.0);
