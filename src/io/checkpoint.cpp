@@ -299,9 +299,10 @@ Checkpoint parse_checkpoint(const std::string& bytes, const std::string& source)
     throw CheckpointError(source + ": checkpoint format version " + std::to_string(version) +
                           ", this crumble reads versions 1 to " + std::to_string(kCheckpointVersion) +
                           "; resume it with the crumble that wrote it");
-  if (bytes.size() != kHeader + length + 8)
+  // Compared without forming kHeader + length + 8, which wraps for a length near 2^64.
+  if (bytes.size() < kHeader + 8 || length != bytes.size() - kHeader - 8)
     throw CheckpointError(source + ": truncated or padded (" + std::to_string(bytes.size()) +
-                          " bytes, the header promises " + std::to_string(kHeader + length + 8) + ")");
+                          " bytes, the header promises a payload of " + std::to_string(length) + " bytes)");
   std::uint64_t sum;
   std::memcpy(&sum, bytes.data() + kHeader + length, 8);
   if (sum != fnv1a(bytes.data() + kHeader, length))

@@ -160,6 +160,10 @@ TEST(Checkpoint, RefusesDamagedForeignAndOtherVersionFiles) {
   other[8] = char(kCheckpointVersion + 1);
   refused(other, "format version");
   refused(good + "x", "truncated or padded");
+  // A payload length near 2^64, for which header + length + trailer wraps to the file's size.
+  std::string wraps = good.substr(0, 27);
+  for (int i = 12; i < 20; ++i) wraps[i] = char(0xff);
+  refused(wraps, "truncated or padded");
 
   // Through the file: written atomically, refused for another scene hash.
   const std::string dir = std::string(CRUMBLE_BINARY_DIR) + "/test_checkpoint_dir";
