@@ -34,7 +34,7 @@ add_library(crumble::engine ALIAS crumble_library)
 set(CRUMBLE_PUBLIC_HEADERS
   breakage/fragments.hpp
   core/contact_frame.hpp
-  core/lanes.hpp
+  core/v3.hpp
   core/pair_kinematics.hpp
   core/portable_log.hpp
   core/vec.hpp

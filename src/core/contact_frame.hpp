@@ -10,14 +10,14 @@
 // - the second uses the Cayley (rational) rotation by 2 atan(theta/2) = theta + O(theta^3),
 //   with theta = 1/2 (w_i + w_j) . n dt, a rotation angle that is tiny per step.
 #pragma once
-#include "core/lanes.hpp"
+#include "core/v3.hpp"
 
 namespace crumble {
 
 // v: a vector in the old plane (v . n_old = 0); n_old, n_new: unit normals;
 // twist_angle: rotation about n_new (rad, right-handed).
 // Returns v carried onto the new plane, its normal component removed to stop rounding drift.
-// Written over lanes (core/lanes.hpp) so the bond kernel can carry two bonds at once.
+// Written over the number type T (core/v3.hpp), as the laws that call it.
 template <class T>
 inline V3<T> rotate_onto_plane(const V3<T>& v, const V3<T>& n_old, const V3<T>& n_new,
                                T twist_angle) {

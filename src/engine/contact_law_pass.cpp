@@ -18,7 +18,7 @@ double reduced_mass(const Scene& s, Index i, Index j) {
 
 ContactMotion<double> motion(const Scene& s, const Pair& p) {
   const PairKinematics k{s.x[p.i], s.x[p.j], s.v[p.i], s.v[p.j], s.w[p.i], s.w[p.j], s.r[p.i], s.r[p.j]};
-  return contact_motion(pair_lanes(k), s.dt);
+  return contact_motion(two_balls(k), s.dt);
 }
 
 void book(EnergyLedger& E, const ContactTerms& T) {

@@ -29,9 +29,9 @@ struct VerletState {
   std::vector<std::pair<Index, Index>> scratch;
 };
 
-// The instruction sets the pair and ball kernels run on (core/lanes.hpp): two pairs (balls)
+// The instruction sets the pair and ball kernels run on (lanes/lane2.hpp): two pairs (balls)
 // per instruction with SSE2, which every x86-64 CPU has; four with AVX; eight with AVX-512F
-// and VL (core/lanes_avx512.hpp). All give the same bits (the lane tests and test_determinism check it): the
+// and VL (lanes/lane8.hpp). All give the same bits (the lane tests and test_determinism check it): the
 // choice changes only the speed. Each Simulation holds its own, by default the fastest this
 // CPU runs.
 enum class InstructionSet { sse2, avx, avx512 };

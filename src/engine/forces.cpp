@@ -3,7 +3,9 @@
 #include <cmath>
 #include <cstddef>
 
-#include "core/lanes_avx512.hpp"
+#include "lanes/bond_parallel_lanes.hpp"
+#include "lanes/contact_linear_lanes.hpp"
+#include "lanes/lane8.hpp"
 #include "engine/contact_law_pass.hpp"
 #include "engine/engine.hpp"
 #include "engine/kernels.hpp"
@@ -18,7 +20,7 @@ PairKinematics kinematics(const Scene& s, Index i, Index j) {
 
 // The kinematics of W pairs (i[a], j[a]) on lanes, read straight from the ball arrays.
 template <class L>
-PairLanes<L> scene_lanes(const Scene& s, const Index* i, const Index* j) {
+TwoBalls<L> scene_lanes(const Scene& s, const Index* i, const Index* j) {
   auto of3 = [&](const std::vector<Vec3>& u, const Index* b) {
     return gather3<L>([&](int a) -> const Vec3& { return u[std::size_t(b[a])]; });
   };
@@ -28,8 +30,8 @@ PairLanes<L> scene_lanes(const Scene& s, const Index* i, const Index* j) {
 
 // The passes below are written once over the lane type L and instantiated three times: with
 // Lane2 in functions for any x86-64 CPU, with Lane4 in functions with the "avx" target
-// (core/lanes_avx.hpp) and with Lane8 in functions with the AVX-512 target
-// (core/lanes_avx512.hpp); compute_forces calls them through the table of engine/kernels.hpp.
+// (lanes/lane4.hpp) and with Lane8 in functions with the AVX-512 target
+// (lanes/lane8.hpp); compute_forces calls them through the table of engine/kernels.hpp.
 // flatten: the kernels and their helpers inline into the loops (and so become AVX code in the
 // AVX pair); out of line, g++ -O2 passes the kinematics and the results through memory at
 // every call. Inlining is value-neutral (-ffp-contract=off). Splitting a loop into a compute
@@ -95,7 +97,7 @@ void contact_pass(Scene& s, EnergyLedger& E) {
                         0.5 * (s.x[B.i] + s.x[B.j]), F.released});
 }
 
-// The intact bonds W at a time through the W-lane kernel (core/lanes.hpp), the last few one
+// The intact bonds W at a time through the W-lane kernel (lanes/bond_parallel_lanes.hpp), the last few one
 // at a time; the outcomes are applied in bond order, so the sums onto each ball are those of
 // a one-at-a-time loop, bit for bit (bond_parallel_steps). The arrays are read through local
 // pointers: through the Scene, g++ reloads them at every bond (CHANGELOG.md, the four-lane

@@ -2,7 +2,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/lanes_avx.hpp"
+#include "lanes/lane4.hpp"
 #include "engine/engine.hpp"
 
 namespace crumble {

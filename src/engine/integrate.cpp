@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "core/lanes_avx512.hpp"
+#include "lanes/lane8.hpp"
 #include "engine/divergence_checks.hpp"
 #include "engine/engine.hpp"
 #include "engine/kernels.hpp"

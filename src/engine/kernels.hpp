@@ -24,7 +24,7 @@ struct StepKernels {
 const StepKernels& kernels_for(InstructionSet k);
 
 namespace kernels {
-// Two lanes (SSE2), four (AVX), eight (AVX-512F and VL, core/lanes_avx512.hpp).
+// Two lanes (SSE2), four (AVX), eight (AVX-512F and VL, lanes/lane8.hpp).
 void contact_pass2(Scene& s, EnergyLedger& E);
 void contact_pass4(Scene& s, EnergyLedger& E);
 void contact_pass8(Scene& s, EnergyLedger& E);

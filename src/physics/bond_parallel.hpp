@@ -9,21 +9,15 @@
 // the opposite force and moment, so Newton's third law holds by construction. The kernel is
 // header-inline and allocation-free: the engine calls it for every bond at every step.
 //
-// Cost (g++ 12 -O2): about 330 floating-point operations per bond, 4 sqrt and 5 divisions on
-// the path without a break. The kernel is written once over lanes (core/lanes.hpp):
-// bond_parallel_step runs it on one bond, bond_parallel_steps on two (SSE2) or four (AVX) at
-// once with the same bits. In a hot loop over 2,000 bonds held in lanes: 82 ns per bond one at
-// a time, 36-54 two at a time, 17-18 four at a time in one AVX register (four lanes in two
-// SSE2 registers took 70: spills). Of the two-lane 54, carrying Fbs and Mbs onto the new plane
-// takes 13 and the mid-step normal 6 (measured by leaving each out). In the engine the moves
-// between the bonds, the balls and the lanes cost about as much again (bond_pass, src/engine/forces.cpp).
+// The law is written once over the number type T (core/v3.hpp): bond_parallel_step runs it on
+// one bond; lanes/bond_parallel_lanes.hpp runs it on two, four or eight bonds at once with the
+// same bits.
 #pragma once
-#include <cstddef>
 #include <cstdint>
 #include <numbers>
 
 #include "core/contact_frame.hpp"
-#include "core/lanes.hpp"
+#include "core/v3.hpp"
 #include "core/pair_kinematics.hpp"
 #include "core/vec.hpp"
 
@@ -103,10 +97,10 @@ inline double bond_energy(const BondParams& p, const BondState& s) {
                 s.Mbn * s.Mbn / (p.ks_bar * s.J) + s.Mbs.squaredNorm() / (p.kn_bar * s.I));
 }
 
-// What one step of a bond reads and updates, one lane per bond (T = double: one bond;
-// T = Lane2: two bonds at once, core/lanes.hpp).
+// A bond as one step of the law sees it: its stiffnesses, section properties and stored state,
+// over the number type T (core/v3.hpp).
 template <class T>
-struct BondLanes {
+struct ParallelBond {
   T kn_A, ks_A;        // N/m: kn_bar A and ks_bar A
   T ks_J, kn_I;        // N m/rad: ks_bar J (twisting) and kn_bar I (bending)
   T inv_A, Rb_by_I, Rb_by_J;  // for the rim stresses
@@ -115,7 +109,7 @@ struct BondLanes {
 };
 
 template <class T>
-struct BondLanesStep {
+struct BondStep {
   V3<T> Fj;              // N, force on j (i gets -Fj)
   V3<T> Ti, Tj;          // N m, moments on i and j about their own centres
   T sigma_max, tau_max;  // Pa, rim stresses after the update (failure check)
@@ -127,9 +121,9 @@ struct BondLanesStep {
 // bending moment onto it, increments from the relative motion over the step, forces, and the
 // stresses for the failure check that bond_parallel_step makes.
 template <class T>
-inline BondLanesStep<T> bond_lanes_step(BondLanes<T>& s, const PairLanes<T>& k, double dt) {
+inline BondStep<T> bond_step(ParallelBond<T>& s, const TwoBalls<T>& k, double dt) {
   using std::abs;
-  BondLanesStep<T> out;
+  BondStep<T> out;
   // Frame at step n (MODEL (23)). |xj - xi| > 0: bonded balls are never concentric.
   const V3<T> d = k.xj - k.xi;
   const T L = norm(d);  // m
@@ -190,75 +184,22 @@ inline BondLanesStep<T> bond_lanes_step(BondLanes<T>& s, const PairLanes<T>& k, 
   return out;
 }
 
-// The lanes of one bond.
-inline BondLanes<double> bond_lanes(const BondParams& p, const BondState& s) {
+// One bond.
+inline ParallelBond<double> parallel_bond(const BondParams& p, const BondState& s) {
   return {p.kn_bar * s.A, p.ks_bar * s.A, p.ks_bar * s.J, p.kn_bar * s.I, s.inv_A,
           s.Rb_by_I, s.Rb_by_J, s.Fbn, s.Mbn, V3<double>(s.Fbs), V3<double>(s.Mbs), V3<double>(s.n)};
 }
-inline void store(const BondLanes<double>& b, BondState& s) {
+inline void store(const ParallelBond<double>& b, BondState& s) {
   s.Fbn = b.Fbn; s.Mbn = b.Mbn; s.Fbs = b.Fbs.vec(); s.Mbs = b.Mbs.vec(); s.n = b.n.vec();
 }
 
-// The same for W bonds, one per lane (any lane type L of core/lanes.hpp, W = L::width). The
-// stored fields from A to n are laid out in a row (checked below), so they move between the
-// bonds and the lanes as rows (load_rows, store_rows: a transpose, not a gather per field).
-template <class L>
-inline BondLanes<L> bond_lanes(const BondParams* const* p, BondState* const* s) {
-  const double* row[L::width];
-  for (int a = 0; a < L::width; ++a) row[a] = &s[a]->A;
-  L v[16];  // A I J inv_A Rb_by_I Rb_by_J Fbn Fbs.x Fbs.y Fbs.z Mbn Mbs.x Mbs.y Mbs.z n.x n.y
-  load_rows<16>(row, v);
-  const L nz = gather<L>([&](int a) { return s[a]->n.z(); });
-  const L kn = gather<L>([&](int a) { return p[a]->kn_bar; });
-  const L ks = gather<L>([&](int a) { return p[a]->ks_bar; });
-  return {kn * v[0], ks * v[0], ks * v[2], kn * v[1], v[3], v[4], v[5], v[6], v[10],
-          {v[7], v[8], v[9]}, {v[11], v[12], v[13]}, {v[14], v[15], nz}};
-}
-template <class L>
-inline void store(const BondLanes<L>& b, BondState* const* s) {
-  double* row[L::width];
-  for (int a = 0; a < L::width; ++a) row[a] = &s[a]->Fbn;
-  const L v[8] = {b.Fbn, b.Fbs.x, b.Fbs.y, b.Fbs.z, b.Mbn, b.Mbs.x, b.Mbs.y, b.Mbs.z};
-  store_rows<8>(row, v);
-  for (int a = 0; a < L::width; ++a) row[a] = s[a]->n.data();
-  const L n[2] = {b.n.x, b.n.y};
-  store_rows<2>(row, n);
-  const Unpacked<L> nz(b.n.z);
-  for (int a = 0; a < L::width; ++a) s[a]->n.z() = nz.lane[a];
-}
-// The row that bond_lanes and store read and write.
-static_assert(offsetof(BondState, I) == offsetof(BondState, A) + 8 &&
-              offsetof(BondState, J) == offsetof(BondState, A) + 16 &&
-              offsetof(BondState, inv_A) == offsetof(BondState, A) + 24 &&
-              offsetof(BondState, Rb_by_I) == offsetof(BondState, A) + 32 &&
-              offsetof(BondState, Rb_by_J) == offsetof(BondState, A) + 40 &&
-              offsetof(BondState, Fbn) == offsetof(BondState, A) + 48 &&
-              offsetof(BondState, Fbs) == offsetof(BondState, A) + 56 &&
-              offsetof(BondState, Mbn) == offsetof(BondState, A) + 80 &&
-              offsetof(BondState, Mbs) == offsetof(BondState, A) + 88 &&
-              offsetof(BondState, n) == offsetof(BondState, A) + 112 && sizeof(Vec3) == 24,
-              "BondState: the fields from A to n must follow one another (bond_lanes, store)");
-// A step's outputs taken apart by lane.
-template <class L>
-struct UnpackedBondStep {
-  Unpacked3<L> Fj, Ti, Tj, dUs, dTs;
-  Unpacked<L> sigma_max, tau_max, dUn, dTn;
-  explicit UnpackedBondStep(const BondLanesStep<L>& r)
-      : Fj(r.Fj), Ti(r.Ti), Tj(r.Tj), dUs(r.dUs), dTs(r.dTs), sigma_max(r.sigma_max),
-        tau_max(r.tau_max), dUn(r.dUn), dTn(r.dTn) {}
-  BondLanesStep<double> operator[](int a) const {
-    return {V3<double>(Fj[a]), V3<double>(Ti[a]), V3<double>(Tj[a]), sigma_max.lane[a],
-            tau_max.lane[a], dUn.lane[a], dTn.lane[a], V3<double>(dUs[a]), V3<double>(dTs[a])};
-  }
-};
-
-// The failure check and the result of one bond's step (s already updated by bond_lanes_step).
+// The failure check and the result of one bond's step (s already updated by bond_step).
 // Failure (MODEL (28)) is checked after the update, tensile first; a bond that fails carries
 // nothing this step.
 inline bool bond_fails(const BondParams& p, double sigma_max, double tau_max) {
   return p.breakable && (sigma_max >= p.sigma_c || tau_max >= p.tau_c);
 }
-inline BondResult bond_outcome(const BondParams& p, BondState& s, const BondLanesStep<double>& r) {
+inline BondResult bond_outcome(const BondParams& p, BondState& s, const BondStep<double>& r) {
   BondResult out{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), BreakMode::none, 0.0};
   if (bond_fails(p, r.sigma_max, r.tau_max)) {
     out.broke = r.sigma_max >= p.sigma_c ? BreakMode::tensile : BreakMode::shear;
@@ -281,52 +222,16 @@ inline BondResult bond_outcome(const BondParams& p, BondState& s, const BondLane
   return out;
 }
 
-// One step of one bond: the pure function the tests call; the engine runs the same kernel
-// two bonds at a time (src/engine/forces.cpp, bond_pass), bit-identical.
+// One step of one bond: the pure function the tests call; the engine runs the same law
+// W bonds at a time (lanes/bond_parallel_lanes.hpp), bit-identical.
 inline BondResult bond_parallel_step(const BondParams& p, BondState& s, const PairKinematics& k,
                                      double dt) {
   if (!s.intact)
     return {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), BreakMode::none, 0.0};
-  BondLanes<double> b = bond_lanes(p, s);
-  const BondLanesStep<double> r = bond_lanes_step(b, pair_lanes(k), dt);
+  ParallelBond<double> b = parallel_bond(p, s);
+  const BondStep<double> r = bond_step(b, two_balls(k), dt);
   store(b, s);
   return bond_outcome(p, s, r);
-}
-
-// W bonds at once on the W lanes of the same kernel (L = Lane2: W = 2; L = Lane4 from an AVX
-// caller, core/lanes_avx.hpp: W = 4; L = Lane8 from an AVX-512 caller, core/lanes_avx512.hpp:
-// W = 8): p and s hold W entries, lane a of k is bond a's
-// kinematics; result(a, r) receives bond a's BondResult, in lane order. Bit for bit the
-// results of W calls of bond_parallel_step (tests/property/test_bond_parallel.cpp,
-// TwoLanesAreTwoSingleSteps, FourLanesAreFourSingleSteps), and faster: each instruction does
-// the work of W bonds (above). A callback rather than an array of results: inlined,
-// the results go from the lanes to the balls without a round trip through memory.
-template <class L, class Result>
-inline void bond_parallel_steps(const BondParams* const* p, BondState* const* s,
-                                const PairLanes<L>& k, double dt, Result&& result) {
-  bool intact = true;
-  for (int a = 0; a < L::width; ++a) intact = intact && s[a]->intact;
-  if (!intact) {  // not in the engine, which steps only intact bonds on lanes
-    const UnpackedPair<L> one(k);
-    for (int a = 0; a < L::width; ++a) result(a, bond_parallel_step(*p[a], *s[a], one[a], dt));
-    return;
-  }
-  BondLanes<L> b = bond_lanes<L>(p, s);
-  const BondLanesStep<L> r = bond_lanes_step(b, k, dt);
-  store(b, s);
-  // Breaks are rare: while no lane fails, the forces and moments are all that leave the lanes
-  // (what bond_outcome returns for a bond that holds).
-  const Unpacked<L> sigma(r.sigma_max), tau(r.tau_max);
-  bool fails = false;
-  for (int a = 0; a < L::width; ++a) fails = fails || bond_fails(*p[a], sigma.lane[a], tau.lane[a]);
-  if (fails) {
-    const UnpackedBondStep<L> lane(r);
-    for (int a = 0; a < L::width; ++a) result(a, bond_outcome(*p[a], *s[a], lane[a]));
-    return;
-  }
-  const Unpacked3<L> Fj(r.Fj), Ti(r.Ti), Tj(r.Tj);
-  for (int a = 0; a < L::width; ++a)
-    result(a, BondResult{-Fj[a], Fj[a], Ti[a], Tj[a], BreakMode::none, 0.0});
 }
 
 }  // namespace crumble

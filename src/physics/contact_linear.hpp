@@ -29,8 +29,7 @@ struct ContactState {
   bool active = false;     // overlapping at the last update
 };
 
-// The force law alone, over lanes (core/lanes.hpp: T = double for one contact, Lane2 or Lane4
-// for several).
+// The force law alone, over the number type T (core/v3.hpp: T = double for one contact).
 // Un: overlap (> 0); dUs: shear displacement increment of j relative to i in the new plane (m);
 // Fs_rot: the stored shear force already carried onto the new plane. Fn = Kn Un (MODEL (12)),
 // the shear spring and its slip as physics/coulomb_slip.hpp.
@@ -48,21 +47,10 @@ inline LinearLaw<T> linear_contact_law(T Kn, T Ks, T mu, T Un, const V3<T>& dUs,
   return {Fn, shear.Fs, shear.slip};
 }
 
-struct LinearLawResult {
-  double Fn;    // N, >= 0
-  Vec3 Fs;      // N, new shear force on j
-  double slip;  // J, friction dissipation of this step (>= 0)
-};
-inline LinearLawResult linear_contact_law(const LinearContactParams& p, double Un,
-                                          const Vec3& dUs, const Vec3& Fs_rot) {
-  const LinearLaw<double> r =
-      linear_contact_law(p.Kn, p.Ks, p.mu, Un, V3<double>(dUs), V3<double>(Fs_rot));
-  return {r.Fn, r.Fs.vec(), r.slip};
-}
-
-// The stored state of a contact on lanes.
+// A contact as one step of the law sees it: the pair's constants and the stored state, over
+// the number type T (core/v3.hpp).
 template <class T>
-struct ContactLanes {
+struct LinearContact {
   T Kn, Ks, mu;  // the pair's law
   V3<T> Fs, n;   // ContactState
   T Fn;
@@ -85,7 +73,7 @@ inline V3<T> shear_increment(const V3<T>& n, const V3<T>& n_mid, const V3<T>& V,
   return dUs_twisted - n * dot(n, dUs_twisted);               // m, in the end plane
 }
 template <class T>
-inline V3<T> update_contact(ContactLanes<T>& s, const V3<T>& n, const V3<T>& n_mid, T Un,
+inline V3<T> update_contact(LinearContact<T>& s, const V3<T>& n, const V3<T>& n_mid, T Un,
                             const V3<T>& V, T twist, double dt, T& slip) {
   const V3<T> dUs = shear_increment(n, n_mid, V, twist, dt);
   const V3<T> zero(T(0.0), T(0.0), T(0.0));
@@ -99,35 +87,16 @@ inline V3<T> update_contact(ContactLanes<T>& s, const V3<T>& n, const V3<T>& n_m
   return law.Fn * n + law.Fs;
 }
 
-inline ContactLanes<double> contact_lanes(const LinearContactParams& p, const ContactState& s) {
+inline LinearContact<double> linear_contact(const LinearContactParams& p, const ContactState& s) {
   return {p.Kn, p.Ks, p.mu, V3<double>(s.Fs), V3<double>(s.n), s.Fn, s.active};
 }
-inline void store(const ContactLanes<double>& c, ContactState& s) {
+inline void store(const LinearContact<double>& c, ContactState& s) {
   s.Fs = c.Fs.vec(); s.n = c.n.vec(); s.Fn = c.Fn; s.active = true;
 }
-// W contacts, one per lane (any lane type L, W = L::width).
-template <class L>
-inline ContactLanes<L> contact_lanes(const LinearContactParams* const* p, ContactState* const* s) {
-  return {gather<L>([&](int a) { return p[a]->Kn; }), gather<L>([&](int a) { return p[a]->Ks; }),
-          gather<L>([&](int a) { return p[a]->mu; }),
-          gather3<L>([&](int a) -> const Vec3& { return s[a]->Fs; }),
-          gather3<L>([&](int a) -> const Vec3& { return s[a]->n; }),
-          gather<L>([&](int a) { return s[a]->Fn; }),
-          gather_mask<L>([&](int a) { return s[a]->active; })};
-}
-template <class L>
-inline void store(const ContactLanes<L>& c, ContactState* const* s) {
-  const Unpacked3<L> Fs(c.Fs), n(c.n);
-  const Unpacked<L> Fn(c.Fn);
-  for (int a = 0; a < L::width; ++a) {
-    s[a]->Fs = Fs[a]; s[a]->n = n[a]; s[a]->Fn = Fn.lane[a]; s[a]->active = true;
-  }
-}
-
 inline Vec3 update_contact(const LinearContactParams& p, ContactState& s, const Vec3& n,
                            const Vec3& n_mid, double Un, const Vec3& V, double twist, double dt,
                            double& slip) {
-  ContactLanes<double> c = contact_lanes(p, s);
+  LinearContact<double> c = linear_contact(p, s);
   const Vec3 F = update_contact(c, V3<double>(n), V3<double>(n_mid), Un, V3<double>(V), twist,
                                 dt, slip).vec();
   store(c, s);
@@ -141,7 +110,7 @@ struct PairForces {
 };
 
 template <class T>
-struct ContactLanesStep {
+struct ContactStep {
   V3<T> Fj;      // N, force on j (i gets -Fj)
   V3<T> Ti, Tj;  // N m, about each ball's own centre
   T slip;        // J
@@ -159,7 +128,7 @@ struct ContactMotion {
   T twist;         // rad, the mean spin of the two balls about n over the step
 };
 template <class T>
-inline ContactMotion<T> contact_motion(const PairLanes<T>& k, double dt) {
+inline ContactMotion<T> contact_motion(const TwoBalls<T>& k, double dt) {
   const V3<T> d = k.xj - k.xi;
   const T dist = norm(d);
   ContactMotion<T> m;
@@ -178,42 +147,26 @@ inline ContactMotion<T> contact_motion(const PairLanes<T>& k, double dt) {
 // Ball-ball contact for one step, called only while the balls overlap (Un > 0); the stored
 // shear force is rotated onto the new plane before the increment.
 template <class T>
-inline ContactLanesStep<T> contact_lanes_step(ContactLanes<T>& s, const PairLanes<T>& k,
+inline ContactStep<T> contact_step(LinearContact<T>& s, const TwoBalls<T>& k,
                                               double dt) {
   const ContactMotion<T> m = contact_motion(k, dt);
-  ContactLanesStep<T> out;
+  ContactStep<T> out;
   out.Fj = update_contact(s, m.n, m.n_mid, m.Un, m.V, m.twist, dt, out.slip);
   out.Ti = cross(m.xc - k.xi, -out.Fj);
   out.Tj = cross(m.xc - k.xj, out.Fj);
   return out;
 }
 
-inline PairForces pair_forces(const ContactLanesStep<double>& r) {
+inline PairForces pair_forces(const ContactStep<double>& r) {
   return {-r.Fj.vec(), r.Fj.vec(), r.Ti.vec(), r.Tj.vec(), r.slip};
 }
 
 inline PairForces contact_linear_step(const LinearContactParams& p, ContactState& s,
                                       const PairKinematics& k, double dt) {
-  ContactLanes<double> c = contact_lanes(p, s);
-  const ContactLanesStep<double> r = contact_lanes_step(c, pair_lanes(k), dt);
+  LinearContact<double> c = linear_contact(p, s);
+  const ContactStep<double> r = contact_step(c, two_balls(k), dt);
   store(c, s);
   return pair_forces(r);
-}
-
-// W overlapping pairs at once on the W lanes (L = Lane2: W = 2; L = Lane4 from an AVX caller,
-// core/lanes_avx.hpp: W = 4; L = Lane8 from an AVX-512 caller: W = 8); p and s hold W entries, lane a of k is pair a's kinematics;
-// result(a, F) receives pair a's PairForces, in lane order (a callback, as
-// bond_parallel_steps). Bit for bit W contact_linear_step calls
-// (tests/property/test_contact_linear.cpp, TwoLanesAreTwoSingleSteps, FourLanesAreFourSingleSteps).
-template <class L, class Result>
-inline void contact_linear_steps(const LinearContactParams* const* p, ContactState* const* s,
-                                 const PairLanes<L>& k, double dt, Result&& result) {
-  ContactLanes<L> c = contact_lanes<L>(p, s);
-  const ContactLanesStep<L> r = contact_lanes_step(c, k, dt);
-  store(c, s);
-  const Unpacked3<L> Fj(r.Fj), Ti(r.Ti), Tj(r.Tj);
-  const Unpacked<L> slip(r.slip);
-  for (int a = 0; a < L::width; ++a) result(a, PairForces{-Fj[a], Fj[a], Ti[a], Tj[a], slip.lane[a]});
 }
 
 struct WallForce {

@@ -11,11 +11,11 @@
 #pragma once
 #include <cmath>
 
-#include "core/lanes.hpp"
+#include "core/v3.hpp"
 
 namespace crumble {
 
-// Over lanes (core/lanes.hpp): T = double for one contact, Lane2 or Lane4 for several.
+// Over the number type T (core/v3.hpp): T = double for one contact.
 template <class T>
 struct CoulombShear {
   V3<T> Fs;         // N, new shear force on j

@@ -5,13 +5,13 @@
 #pragma once
 #include <cmath>
 
-#include "core/lanes.hpp"
+#include "core/v3.hpp"
 
 namespace crumble {
 
 // F: the unbalanced force (or moment) on a ball; v: its velocity (or spin) at n-1/2;
-// alpha in [0, 1). Returns the damping force (or moment). Over lanes (core/lanes.hpp) as the
-// pair kernels: T = double for one ball, Lane2 or Lane4 for consecutive balls.
+// alpha in [0, 1). Returns the damping force (or moment). Over the number type T (core/v3.hpp) as
+// the pair laws: T = double for one ball, a lane type of src/lanes/ for consecutive balls.
 template <class T>
 inline V3<T> local_damping(T alpha, const V3<T>& F, const V3<T>& v) {
   // Written without branches: the sign of a velocity component is a coin toss for the branch

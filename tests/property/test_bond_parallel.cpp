@@ -16,7 +16,8 @@
 #include <cstring>
 #include <vector>
 
-#include "core/lanes_avx512.hpp"
+#include "lanes/bond_parallel_lanes.hpp"
+#include "lanes/lane8.hpp"
 #include "physics/bond_parallel.hpp"
 
 namespace crumble {
@@ -497,7 +498,7 @@ RC_GTEST_PROP(BondParallel, RigidRotationCarriesTheStoredForces, ()) {
   RC_ASSERT((s.Mbs - Ms_ref).norm() <= round * M0);
 }
 
-// The engine steps bonds W at a time (bond_parallel_steps, core/lanes.hpp: W = 2 with SSE2,
+// The engine steps bonds W at a time (bond_parallel_steps, lanes/bond_parallel_lanes.hpp: W = 2 with SSE2,
 // 4 with AVX). W random bonds with random preloads (some over half their strength, so that
 // breaks happen in any lane, at different steps, and a broken one then rides along) and
 // random motions: every state and result must be the bits of W separate bond_parallel_step
@@ -558,14 +559,14 @@ void check_lanes_are_single_steps(Step&& step) {
 RC_GTEST_PROP(BondParallel, TwoLanesAreTwoSingleSteps, ()) {
   check_lanes_are_single_steps<2>([](const BondParams* const* p, BondState* const* s,
                                      const PairKinematics* k, double dt, BondResult* out) {
-    bond_parallel_steps<Lane2>(p, s, pair_lanes<Lane2>([&](int a) -> const PairKinematics& { return k[a]; }), dt,
+    bond_parallel_steps<Lane2>(p, s, two_balls<Lane2>([&](int a) -> const PairKinematics& { return k[a]; }), dt,
                                [&](int a, const BondResult& r) { out[a] = r; });
   });
 }
-// The AVX kernel needs an AVX caller that inlines it (core/lanes_avx.hpp).
+// The AVX kernel needs an AVX caller that inlines it (lanes/lane4.hpp).
 [[CRUMBLE_AVX, gnu::flatten]] void bond_steps4(const BondParams* const* p, BondState* const* s,
                                                 const PairKinematics* k, double dt, BondResult* out) {
-  bond_parallel_steps<Lane4>(p, s, pair_lanes<Lane4>([&](int a) -> const PairKinematics& { return k[a]; }), dt,
+  bond_parallel_steps<Lane4>(p, s, two_balls<Lane4>([&](int a) -> const PairKinematics& { return k[a]; }), dt,
                              [&](int a, const BondResult& r) { out[a] = r; });
 }
 RC_GTEST_PROP(BondParallel, FourLanesAreFourSingleSteps, ()) {
@@ -576,7 +577,7 @@ RC_GTEST_PROP(BondParallel, FourLanesAreFourSingleSteps, ()) {
 }
 [[CRUMBLE_AVX512, gnu::flatten]] void bond_steps8(const BondParams* const* p, BondState* const* s,
                                                    const PairKinematics* k, double dt, BondResult* out) {
-  bond_parallel_steps<Lane8>(p, s, pair_lanes<Lane8>([&](int a) -> const PairKinematics& { return k[a]; }), dt,
+  bond_parallel_steps<Lane8>(p, s, two_balls<Lane8>([&](int a) -> const PairKinematics& { return k[a]; }), dt,
                              [&](int a, const BondResult& r) { out[a] = r; });
 }
 RC_GTEST_PROP(BondParallel, EightLanesAreEightSingleSteps, ()) {

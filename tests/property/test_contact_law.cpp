@@ -56,7 +56,7 @@ struct Step {
   ContactTerms E;
 };
 Step law_step(const Case& c, ContactState& s, ContactExtra& x, double dt) {
-  const ContactMotion<double> m = contact_motion(pair_lanes(c.k), dt);
+  const ContactMotion<double> m = contact_motion(two_balls(c.k), dt);
   Step out;
   out.Fj = update_contact(c.law, c.p, s, x, m.n.vec(), m.n_mid.vec(), m.Un, m.V.vec(), m.twist, dt,
                           effective_radius(c.k.Ri, c.k.Rj), c.m_star, out.E);

@@ -6,7 +6,8 @@
 #include <Eigen/Geometry>
 #include <cstring>
 
-#include "core/lanes_avx512.hpp"
+#include "lanes/contact_linear_lanes.hpp"
+#include "lanes/lane8.hpp"
 #include "physics/contact_linear.hpp"
 #include "physics/damping_local.hpp"
 #include "support/rc_generators.hpp"
@@ -56,6 +57,18 @@ Eigen::Matrix3d rotation(const Vec3& axis, double angle) {
   return Eigen::AngleAxisd(angle, unit(axis)).toRotationMatrix();
 }
 
+// The force law alone on one contact, in Vec3 terms.
+struct Law {
+  double Fn;
+  Vec3 Fs;
+  double slip;
+};
+Law linear_law(const LinearContactParams& p, double Un, const Vec3& dUs, const Vec3& Fs_rot) {
+  const LinearLaw<double> r =
+      linear_contact_law(p.Kn, p.Ks, p.mu, Un, V3<double>(dUs), V3<double>(Fs_rot));
+  return {r.Fn, r.Fs.vec(), r.slip};
+}
+
 }  // namespace
 
 RC_GTEST_PROP(ContactLinear, NewtonThirdLawForForceAndTorqueAboutAnyPoint, ()) {
@@ -90,7 +103,7 @@ RC_GTEST_PROP(ContactLinear, InvariantUnderRigidMotion, ()) {
 
 RC_GTEST_PROP(ContactLinear, ZeroForceAtZeroOverlap, ()) {
   const PairCase c = *pair_case();
-  const LinearLawResult r = linear_contact_law(c.p, 0.0, *vec_in(1e-6), c.s.Fs);
+  const Law r = linear_law(c.p, 0.0, *vec_in(1e-6), c.s.Fs);
   RC_ASSERT(r.Fn == 0.0);
   RC_ASSERT(r.Fs.norm() == 0.0);  // the Coulomb cap is mu * 0
 }
@@ -139,7 +152,7 @@ RC_GTEST_PROP(ContactLinear, FrictionNeverAddsEnergyAndClosesTheShearBalance, ()
   const Vec3 n = c.s.active ? c.s.n : Vec3(1, 0, 0);
   const Vec3 dUs = raw - raw.dot(n) * n;
   const Vec3 Fs_old = c.s.Fs - c.s.Fs.dot(n) * n;
-  const LinearLawResult r = linear_contact_law(c.p, Un, dUs, Fs_old);
+  const Law r = linear_law(c.p, Un, dUs, Fs_old);
   RC_ASSERT(r.slip >= 0.0);
   // Exact balance (MODEL (19)): the trapezoidal work of the shear force on the increment equals the
   // change of the shear spring energy plus the slip dissipation, whenever the booked slip is
@@ -180,7 +193,7 @@ RC_GTEST_PROP(DampingLocal, IsMinusAlphaAbsFTimesTheSignOfV, ()) {
   }
 }
 
-// The engine steps overlapping pairs W at a time (contact_linear_steps, core/lanes.hpp: W = 2
+// The engine steps overlapping pairs W at a time (contact_linear_steps, lanes/contact_linear_lanes.hpp: W = 2
 // with SSE2, 4 with AVX): every state and result must be the bits of W separate
 // contact_linear_step calls, over steps in which any pair may be fresh or stored, stick or slip.
 bool same_bits(const Vec3& a, const Vec3& b) { return std::memcmp(a.data(), b.data(), 3 * sizeof(double)) == 0; }
@@ -228,14 +241,14 @@ void check_lanes_are_single_steps(Step&& step) {
 RC_GTEST_PROP(ContactLinear, TwoLanesAreTwoSingleSteps, ()) {
   check_lanes_are_single_steps<2>([](const LinearContactParams* const* p, ContactState* const* s,
                                      const PairKinematics* k, PairForces* out) {
-    contact_linear_steps<Lane2>(p, s, pair_lanes<Lane2>([&](int a) -> const PairKinematics& { return k[a]; }), kDt,
+    contact_linear_steps<Lane2>(p, s, two_balls<Lane2>([&](int a) -> const PairKinematics& { return k[a]; }), kDt,
                                 [&](int a, const PairForces& F) { out[a] = F; });
   });
 }
-// The AVX kernel needs an AVX caller that inlines it (core/lanes_avx.hpp).
+// The AVX kernel needs an AVX caller that inlines it (lanes/lane4.hpp).
 [[CRUMBLE_AVX, gnu::flatten]] void contact_steps4(const LinearContactParams* const* p, ContactState* const* s,
                                                    const PairKinematics* k, PairForces* out) {
-  contact_linear_steps<Lane4>(p, s, pair_lanes<Lane4>([&](int a) -> const PairKinematics& { return k[a]; }), kDt,
+  contact_linear_steps<Lane4>(p, s, two_balls<Lane4>([&](int a) -> const PairKinematics& { return k[a]; }), kDt,
                               [&](int a, const PairForces& F) { out[a] = F; });
 }
 RC_GTEST_PROP(ContactLinear, FourLanesAreFourSingleSteps, ()) {
@@ -246,7 +259,7 @@ RC_GTEST_PROP(ContactLinear, FourLanesAreFourSingleSteps, ()) {
 }
 [[CRUMBLE_AVX512, gnu::flatten]] void contact_steps8(const LinearContactParams* const* p, ContactState* const* s,
                                                       const PairKinematics* k, PairForces* out) {
-  contact_linear_steps<Lane8>(p, s, pair_lanes<Lane8>([&](int a) -> const PairKinematics& { return k[a]; }), kDt,
+  contact_linear_steps<Lane8>(p, s, two_balls<Lane8>([&](int a) -> const PairKinematics& { return k[a]; }), kDt,
                               [&](int a, const PairForces& F) { out[a] = F; });
 }
 RC_GTEST_PROP(ContactLinear, EightLanesAreEightSingleSteps, ()) {

@@ -1,5 +1,5 @@
 // The leapfrog update of free balls (physics/leapfrog.hpp) and the moves of consecutive Vec3
-// into lanes (core/lanes.hpp): the engine integrates two or four balls per instruction, which
+// into lanes (lanes/lane2.hpp): the engine integrates two or four balls per instruction, which
 // must give the bits of one ball at a time.
 #include <gtest/gtest.h>
 #include <rapidcheck.h>
@@ -9,7 +9,7 @@
 #include <cstring>
 #include <vector>
 
-#include "core/lanes_avx512.hpp"
+#include "lanes/lane8.hpp"
 #include "physics/leapfrog.hpp"
 
 using namespace crumble;
@@ -85,7 +85,7 @@ void check_lanes(const std::vector<Ball>& balls, double alpha, double dt, bool r
   }
 }
 
-// The AVX kernel needs an AVX caller that inlines it (core/lanes_avx.hpp).
+// The AVX kernel needs an AVX caller that inlines it (lanes/lane4.hpp).
 [[CRUMBLE_AVX, gnu::flatten]] void check_four_lanes(const std::vector<Ball>& balls, double alpha,
                                                     double dt, bool rotation) {
   check_lanes<Lane4>(balls, alpha, dt, rotation);

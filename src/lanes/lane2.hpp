@@ -1,21 +1,16 @@
-// Lane arithmetic: the pair kernels are written once over a lane type T and run either on one
-// pair at a time (T = double), on two pairs at once in the two halves of an SSE2 register
-// (T = Lane2), or on four in an AVX register (T = Lane4, core/lanes_avx.hpp, used only when
-// the CPU has AVX). Every lane operation is the IEEE operation of its scalar form applied to
-// each lane (add, sub, mul, div and sqrt are correctly rounded in all, and -ffp-contract=off
-// forbids fusing), so a kernel gives the same bits on every lane type
-// (tests/property/test_bond_parallel.cpp and test_contact_linear.cpp check it).
-//
-// Why: each instruction then does the work of two (four) pairs. The bond kernel takes 82 ns
-// per bond one at a time, 54 two at a time and 17-18 four at a time (physics/bond_parallel.hpp).
+// Two lanes in one SSE2 register (every x86-64 CPU): the number type T of the laws
+// (core/v3.hpp) for two pairs or balls at once, and the moves between the engine's arrays and
+// the lanes (gathers, row transposes, unpacking) for any lane width. Four and eight lanes:
+// lanes/lane4.hpp, lanes/lane8.hpp. Each lane operation is the IEEE operation of its scalar
+// form, so a law gives the same bits on every lane type.
 #pragma once
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <emmintrin.h>
-#include <type_traits>
 #include <utility>
 
-#include "core/vec.hpp"
+#include "core/v3.hpp"
 
 namespace crumble {
 
@@ -57,41 +52,6 @@ inline Lane2 select(Mask2 c, Lane2 if_true, Lane2 if_false) {
   return Lane2(_mm_or_pd(_mm_and_pd(c.m, if_true.v), _mm_andnot_pd(c.m, if_false.v)));
 }
 
-// The scalar forms the kernels use under T = double.
-inline double select(bool c, double if_true, double if_false) { return c ? if_true : if_false; }
-inline bool any(bool c) { return c; }
-
-// The condition type of a lane type: bool for double, Mask2 for Lane2.
-template <class T>
-using MaskOf = decltype(T() > T());
-
-// A 3-vector of lanes. The operations keep the evaluation order of Eigen's fixed-size Vector3d
-// (a dot product sums (x + y) + z, a cross product is y1 z2 - z1 y2 per component), so
-// V3<double> and Vec3 give the same bits and the kernels could move onto lanes unchanged.
-template <class T>
-struct V3 {
-  T x, y, z;
-  V3() = default;
-  V3(T x_, T y_, T z_) : x(x_), y(y_), z(z_) {}
-  explicit V3(const Vec3& a) requires std::is_same_v<T, double> : x(a.x()), y(a.y()), z(a.z()) {}
-  Vec3 vec() const requires std::is_same_v<T, double> { return {x, y, z}; }
-};
-
-template <class T> inline V3<T> operator+(const V3<T>& a, const V3<T>& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-template <class T> inline V3<T> operator-(const V3<T>& a, const V3<T>& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-template <class T> inline V3<T> operator-(const V3<T>& a) { return {-a.x, -a.y, -a.z}; }
-template <class T> inline V3<T> operator*(std::type_identity_t<T> s, const V3<T>& a) { return {s * a.x, s * a.y, s * a.z}; }
-template <class T> inline V3<T> operator*(const V3<T>& a, std::type_identity_t<T> s) { return {a.x * s, a.y * s, a.z * s}; }
-template <class T> inline V3<T> operator/(const V3<T>& a, std::type_identity_t<T> s) { return {a.x / s, a.y / s, a.z / s}; }
-template <class T> inline T dot(const V3<T>& a, const V3<T>& b) { return (a.x * b.x + a.y * b.y) + a.z * b.z; }
-template <class T> inline T norm(const V3<T>& a) { using std::sqrt; return sqrt(dot(a, a)); }
-template <class T> inline V3<T> cross(const V3<T>& a, const V3<T>& b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-template <class C, class T> inline V3<T> select(C c, const V3<T>& a, const V3<T>& b) {
-  return {select(c, a.x, b.x), select(c, a.y, b.y), select(c, a.z, b.z)};
-}
-
 // Packing two Eigen vectors into lanes and back.
 inline V3<Lane2> lanes(const Vec3& a, const Vec3& b) {
   return {Lane2::of(a.x(), b.x()), Lane2::of(a.y(), b.y()), Lane2::of(a.z(), b.z())};
@@ -121,7 +81,7 @@ inline auto gather_mask(F&& f) {
 // Rows: N consecutive doubles at each of W addresses (fields laid out one after another in a
 // struct), value k of lane a being row[a][k]. load_rows turns them into N lane values and
 // store_rows back: one wide load or store per row and a few shuffles (a transpose) in place of
-// N gathers or spills of W scalars. For Lane2 here, for Lane4 in core/lanes_avx.hpp.
+// N gathers or spills of W scalars. For Lane2 here, for Lane4 in lanes/lane4.hpp.
 template <int N>
   requires(N % 2 == 0)
 inline void load_rows(const double* const* row, Lane2* v) {
@@ -146,7 +106,7 @@ struct Unpacked {
   explicit Unpacked(L a) { a.store(lane); }
 };
 // W consecutive Vec3 (3 W doubles in a row, as in a std::vector<Vec3>) to and from lanes, lane
-// k being p[k]: three loads and a transpose (Lane4: core/lanes_avx.hpp).
+// k being p[k]: three loads and a transpose (Lane4: lanes/lane4.hpp).
 inline void load_vec3s(const Vec3* p, V3<Lane2>& out) {  // x0 y0 | z0 x1 | y1 z1
   const double* d = p->data();
   const __m128d m1 = _mm_loadu_pd(d), m2 = _mm_loadu_pd(d + 2), m3 = _mm_loadu_pd(d + 4);

@@ -1,5 +1,5 @@
-// Eight lanes in one AVX-512 register: the same kernels as Lane2 and Lane4 (core/lanes.hpp,
-// core/lanes_avx.hpp), eight pairs per instruction. AVX-512 is not in the x86-64 baseline, so
+// Eight lanes in one AVX-512 register: the same kernels as Lane2 and Lane4 (lanes/lane2.hpp,
+// lanes/lane4.hpp), eight pairs per instruction. AVX-512 is not in the x86-64 baseline, so
 // as for Lane4 each function carries its target itself and the engine calls the eight-lane
 // passes only when the CPU reports AVX-512F and VL (engine.hpp, kernels); a caller must be a
 // CRUMBLE_AVX512 function marked flatten.
@@ -15,7 +15,7 @@
 #include <cstdint>
 #include <immintrin.h>
 
-#include "core/lanes_avx.hpp"
+#include "lanes/lane4.hpp"
 
 namespace crumble {
 
@@ -69,7 +69,7 @@ struct Mask8 {
   return Lane8(_mm512_mask_blend_pd(c.m, if_false.v, if_true.v));
 }
 
-// Rows (core/lanes.hpp): lanes 0-3 and 4-7 through the Lane4 transposes.
+// Rows (lanes/lane2.hpp): lanes 0-3 and 4-7 through the Lane4 transposes.
 template <int N>
   requires(N % 4 == 0)
 [[CRUMBLE_AVX512]] inline void load_rows(const double* const* row, Lane8* v) {
@@ -90,7 +90,7 @@ template <int N>
   store_rows<N>(row + 4, high);
 }
 
-// Eight consecutive Vec3 (core/lanes.hpp, load_vec3s): two groups of four.
+// Eight consecutive Vec3 (lanes/lane2.hpp, load_vec3s): two groups of four.
 [[CRUMBLE_AVX512]] inline void load_vec3s(const Vec3* p, V3<Lane8>& out) {
   V3<Lane4> low, high;
   load_vec3s(p, low);

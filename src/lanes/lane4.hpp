@@ -1,4 +1,4 @@
-// Four lanes in one AVX register: the same kernels as Lane2 (core/lanes.hpp), four pairs per
+// Four lanes in one AVX register: the same kernels as Lane2 (lanes/lane2.hpp), four pairs per
 // instruction. AVX is not in the x86-64 baseline, so nothing here is compiled for the whole
 // program (no -march): each function carries the "avx" target itself, and the engine calls
 // the four-lane passes only when the CPU reports AVX (engine.hpp, kernels). A caller
@@ -11,10 +11,10 @@
 #pragma once
 #include <immintrin.h>
 
-#include "core/lanes.hpp"
+#include "lanes/lane2.hpp"
 
 #define CRUMBLE_AVX gnu::target("avx")
-// The target of the eight-lane kernels (core/lanes_avx512.hpp) for CPUs with AVX-512F and VL:
+// The target of the eight-lane kernels (lanes/lane8.hpp) for CPUs with AVX-512F and VL:
 // 512-bit registers, 32 of them. The same IEEE arithmetic (no FMA under -ffp-contract=off, no
 // approximate reciprocals), so the same bits.
 #define CRUMBLE_AVX512 gnu::target("avx,avx512f,avx512vl")
@@ -65,7 +65,7 @@ struct Mask4 {
   return Lane4(_mm256_blendv_pd(if_false.v, if_true.v, c.m));
 }
 
-// Rows (core/lanes.hpp) four lanes wide: a 4 x 4 transpose per four doubles of each row; a
+// Rows (lanes/lane2.hpp) four lanes wide: a 4 x 4 transpose per four doubles of each row; a
 // pair of doubles is stored by a 4 x 2 one.
 [[CRUMBLE_AVX]] inline void transpose4(__m256d& r0, __m256d& r1, __m256d& r2, __m256d& r3) {
   const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);  // 00 10 02 12, 01 11 03 13
@@ -104,7 +104,7 @@ template <int N>
   _mm_storeu_pd(row[1], _mm256_castpd256_pd128(b)); _mm_storeu_pd(row[3], _mm256_extractf128_pd(b, 1));
 }
 
-// Four consecutive Vec3 (core/lanes.hpp, load_vec3s): three loads and five shuffles.
+// Four consecutive Vec3 (lanes/lane2.hpp, load_vec3s): three loads and five shuffles.
 [[CRUMBLE_AVX]] inline void load_vec3s(const Vec3* p, V3<Lane4>& out) {
   const double* d = p->data();
   const __m256d m1 = _mm256_loadu_pd(d), m2 = _mm256_loadu_pd(d + 4), m3 = _mm256_loadu_pd(d + 8);
