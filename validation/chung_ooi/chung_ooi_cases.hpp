@@ -14,6 +14,7 @@
 
 #include "engine/scene_build.hpp"
 #include "oracle/hertz_impact.hpp"
+#include "physics/contact_hertz_mindlin.hpp"
 
 namespace crumble::chung_ooi {
 
@@ -28,8 +29,10 @@ constexpr Material kAlAlloy2{"Al alloy", 7.0e10, 0.30, 2699.0};  // test 2
 constexpr Material kMgAlloy{"Mg alloy", 4.0e10, 0.35, 1800.0};
 constexpr Material kAlOxide{"Al oxide", 3.8e11, 0.23, 4000.0};
 constexpr Material kCastIron{"cast iron", 1.0e11, 0.25, 7000.0};
-constexpr Material kAlAlloy{"Al alloy", 7.0e10, 0.33, 2700.0};  // tests 4, 6, 7
-
+constexpr Material kAlAlloy{"Al alloy", 7.0e10, 0.33, 2700.0};  // tests 4, 6, 7, 8
+constexpr Material kSteel{"steel", 2.08e11, 0.30, 7850.0};             // test 5
+constexpr Material kPolyethylene{"polyethylene", 1.0e9, 0.40, 1400.0};  // test 5
+constexpr Material kNylon{"nylon", 2.5e9, 0.40, 1000.0};               // tests 6, 8
 
 // kg, the mass of a sphere of radius R (m) of material m.
 inline double sphere_mass(const Material& m, double R) { return m.rho * 4.0 / 3.0 * std::numbers::pi * R * R * R; }
@@ -118,6 +121,62 @@ inline Seen run_impact(Simulation sim, bool wall, std::int64_t max_steps,
   out.duration = double(steps_in_contact) * sim.scene.dt;
   out.sim = std::move(sim);
   return out;
+}
+
+// Test 5: a sphere, R = 10 um, hits a rigid plane at v_n = 5 m/s with the tangential velocity
+// v_t = x mu v_n (x = V_t / (mu V_n), the paper's normalised incident angle), mu = 0.3, elastic
+// (no dashpot), dt = 1/2000 of Hertz's contact time. The sphere moves along +x; its contact point
+// (arm -R z) moves at u_x - R w_y.
+struct Test5 {
+  double x;        // V_t / (mu V_n), the normalised incident angle
+  double e;        // normal ratio v_n' / v_n
+  double recoil;   // V_s' / (mu V_n'): the contact point's tangential velocity after, normalised
+  double spin;     // R w' / (mu V_n), w' counted positive when it moves the contact point along +x
+  double overlap;  // m, Hertz's largest overlap (closed form)
+};
+inline Test5 run_test5(const Material& m, double x) {
+  const double R = 1e-5, vn = 5.0, mu = 0.3, vt = x * mu * vn;
+  const HertzImpact h = hertz_impact(m.E / (1.0 - m.nu * m.nu), R, sphere_mass(m, R), vn);
+  SceneSpec spec = impact_scene(material(m, mu), {ball({0, 0, R}, R, {vt, 0, -vn})}, h.duration / 2000.0);
+  spec.walls = {rigid_floor(mu, std::nullopt)};
+  const Seen seen = run_impact(build_simulation(spec), true, 20000);
+  const Vec3& u = seen.sim.scene.v[0];
+  const Vec3& w = seen.sim.scene.w[0];
+  return {x, u.z() / vn, (u.x() - R * w.y()) / (mu * u.z()), -R * w.y() / (mu * vn), h.overlap};
+}
+
+// Test 8: sphere 1 (R = 0.1 m, at the origin) moves along +x at v_n = 0.2 m/s, spinning about z at
+// w so that its surface at the contact moves along +y at V_s = R w = v_n tan(theta), and hits
+// sphere 2 (R = 0.5 m, 1000 times as dense, at rest); mu = 0.4, e = 0.5, the dashpots without
+// tension (as test 6). Case A: sphere 2 also 1000 times as stiff (E; nu as sphere 1); case B:
+// sphere 2 of sphere 1's elastic constants. dt = 1/2000 of Hertz's contact time.
+struct Test8 {
+  double x;           // 3.5 mu (1 + e) v_n / V_s
+  double e;           // normal ratio: separation speed / v_n
+  double beta;        // -V_s' / V_s, V_s' the contact points' relative tangential velocity after
+  double recoil_tan;  // V_s' / V_n': tangent of the contact point's recoil angle
+};
+inline Test8 run_test8(const Material& m, bool case_a, double theta_deg) {
+  const double R1 = 0.1, R2 = 0.5, vn = 0.2, mu = 0.4, e_in = 0.5;
+  const double Vs = vn * std::tan(theta_deg * std::numbers::pi / 180.0);
+  const Material m2{m.name, case_a ? 1000.0 * m.E : m.E, m.nu, 1000.0 * m.rho};
+  const double m1 = sphere_mass(m, R1), mass2 = sphere_mass(m2, R2);
+  const HertzImpact h = hertz_impact(effective_young_modulus(m.E, m.nu, m2.E, m2.nu), effective_radius(R1, R2),
+                                     m1 * mass2 / (m1 + mass2), vn);
+  MaterialSpec second = material(m2, mu, e_in, true);
+  second.name = "m2";
+  BallSpec b2 = ball({R1 + R2, 0, 0}, R2, {0, 0, 0});
+  b2.material = 1;
+  SceneSpec spec = impact_scene(material(m, mu, e_in, true), {ball({0, 0, 0}, R1, {vn, 0, 0}, {0, 0, Vs / R1}), b2},
+                                h.duration / 2000.0);
+  spec.materials.push_back(second);
+  const Seen seen = run_impact(build_simulation(spec), false, 20000);
+  const Scene& s = seen.sim.scene;
+  // The contact points: +R1 x on sphere 1, -R2 x on sphere 2; w x (R x) = R w_z y.
+  const double Vs_after = (s.v[0].y() + R1 * s.w[0].z()) - (s.v[1].y() - R2 * s.w[1].z());
+  const double Vn_after = s.v[1].x() - s.v[0].x();
+  const double e = Vn_after / vn;
+  return {3.5 * mu * (1.0 + e) * vn / Vs, e, -Vs_after / Vs, Vs_after / Vn_after};
 }
 
 }  // namespace crumble::chung_ooi

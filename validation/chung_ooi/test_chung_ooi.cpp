@@ -134,6 +134,42 @@ TEST(ChungOoi, Test4ObliqueImpactInGrossSliding) {
     }
 }
 
+// Test 5: a sphere, R = 10 um, hits a rigid plane at v_n = 5 m/s with the tangential velocity
+// v_t = x mu v_n, mu = 0.3, elastic; steel and polyethylene. Reference: gross sliding throughout,
+// which holds for sure while the contact point still moves forward as the bodies part,
+// x > 3.5 (1 + e) = 7. Then the friction impulse is mu times the normal impulse P_n = m (1 + e) v_n:
+//   v_t' = v_t - mu (1 + e) v_n,
+// and the spin's impulse is the friction force times the arm from the centre to the contact point,
+// R - Un/2; over Hertz's elastic impact int Un Fn dt = c Un_max P_n, c = B(7/5, 1/2)/2 = 0.8176
+// (y'' = -5/4 y^{3/2}: int y^{5/2} ds / int y^{3/2} ds), so
+//   R w' = -5/2 mu (1 + e) v_n k,  k = 1 - c Un_max / (2R)
+// (the rigid body's -5/2 mu (1 + e) v_n less 0.26% for steel and 1.09% for polyethylene, whose
+// overlap reaches 2.7% of R; this arm is test 4's 0.16%). In the paper's normalisation
+// (V_s' = v_t' + R w', the contact point's velocity):
+//   spin = R w' / (mu V_n) = -5/2 (1 + e) k,   recoil = V_s' / (mu V_n') = (x - (1 + e)(1 + 5/2 k)) / e,
+// e the run's normal ratio (1 up to the trapezoid's O(dt^2): no dashpot). Criterion, set before the
+// run: both impulses within 1e-3, i.e. the spin within 1e-3 relative and the recoil within
+// 3.5 (1 + e)/e x 1e-3 = 7e-3 absolute, at x = 8, 10, 13, 16, 20. The contact slides from its first
+// step (the spring's trial force outgrows mu Fn when 2 (1 - nu)/(2 - nu) x > 1), so the normal and
+// the friction impulse are sums over the same steps, and only the arm's quadrature and the O(dt^2)
+// of 2000 steps are left to differ.
+TEST(ChungOoi, Test5ObliqueImpactAtConstantNormalVelocityInGrossSliding) {
+  const double c = std::tgamma(1.4) * std::tgamma(0.5) / std::tgamma(1.9) / 2.0;
+  for (const Material& m : {kSteel, kPolyethylene})
+    for (double x : {8.0, 10.0, 13.0, 16.0, 20.0}) {
+      const Test5 r = run_test5(m, x);
+      const double k = 1.0 - c * r.overlap / (2.0 * 1e-5);
+      const double spin_expected = -2.5 * (1.0 + r.e) * k;
+      const double recoil_expected = (x - (1.0 + r.e) * (1.0 + 2.5 * k)) / r.e;
+      const double recoil_tol = 3.5 * (1.0 + r.e) / r.e * 1e-3;
+      const std::string name = std::string("test 5, ") + m.name + " at V_t/(mu V_n) = " + std::to_string(int(x));
+      report(name + ": spin R w'/(mu V_n)", spin_expected, r.spin, 1e-3);
+      report(name + ": recoil V_s'/(mu V_n')", recoil_expected, r.recoil, recoil_tol, false);
+      EXPECT_NEAR(r.spin / spin_expected, 1.0, 1e-3) << name;
+      EXPECT_NEAR(r.recoil, recoil_expected, recoil_tol) << name;
+    }
+}
+
 // Test 7: two identical spheres, R = 0.1 m, meet head-on at 0.2 m/s each, spinning at +w and -w
 // about the same axis, so that their surfaces at the contact move together: mu = 0.4, e = 0.5.
 // Reference (by symmetry): no tangential velocity after the impact, and the spins unchanged.
@@ -186,4 +222,29 @@ TEST(ChungOoi, Test6SpinningSphereOnARigidPlaneInGrossSliding) {
     report(name + ": beta = -V_s'/V_s", beta_expected, -Vs_after / Vs, 0.01, false);
     EXPECT_NEAR(-Vs_after / Vs, beta_expected, 0.01) << name;
   }
+}
+
+// Test 8: sphere 1, R = 0.1 m, moves at v_n = 0.2 m/s onto sphere 2, R = 0.5 m, 1000 times as dense
+// and at rest, spinning so that its surface at the contact moves at V_s = R w = v_n tan(theta);
+// mu = 0.4, e = 0.5 without tension (as test 6); Al alloy and nylon; case A: sphere 2 also 1000
+// times as stiff, case B: of sphere 1's elastic constants. Reference: in gross sliding the
+// friction impulse mu P_n (P_n = m* (1 + e) v_n) acts on both spheres, whose contact points it
+// moves at 1/m_i + R_i^2/I_i = 3.5/m_i per unit impulse, so their relative tangential velocity
+// changes by 3.5 mu P_n / m* = 3.5 mu (1 + e) v_n whatever the masses: beta = -V_s'/V_s = x - 1
+// with x = 3.5 mu (1 + e) v_n / V_s (e: the run's normal ratio), as test 6, in both cases.
+// Criterion, set before the run: beta within 2e-3 at 70 to 85 degrees (x = 0.18 to 0.76). The
+// contact slides from its first step (k_t V_s > mu S_n v_n for the springs, sqrt(k_t/S_n) V_s >
+// mu v_n for the dashpots), so the friction impulse is mu times the net normal impulse step by
+// step; the arm R - Un/2 moves beta by less than 5e-4 (Un/R < 2e-3) and 2e-3 leaves room for the
+// O(dt^2) of 2000 steps.
+TEST(ChungOoi, Test8SpinningSphereOnALargerSphereInGrossSliding) {
+  for (const Material& m : {kAlAlloy, kNylon})
+    for (bool case_a : {true, false})
+      for (double deg : {70.0, 75.0, 80.0, 85.0}) {
+        const Test8 r = run_test8(m, case_a, deg);
+        const std::string name = std::string("test 8, ") + m.name + (case_a ? ", case A" : ", case B") + " at " +
+                                 std::to_string(int(deg)) + " deg";
+        report(name + ": beta = -V_s'/V_s", r.x - 1.0, r.beta, 2e-3, false);
+        EXPECT_NEAR(r.beta, r.x - 1.0, 2e-3) << name;
+      }
 }
