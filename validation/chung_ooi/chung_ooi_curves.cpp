@@ -1,8 +1,9 @@
 // chung_ooi_curves OUTDIR: the sweeps behind Chung and Ooi's figures, written as CSV files for
 // validation/chung_ooi/figures.py: the force against time of tests 1 and 2, the rebound ratio
-// against the input restitution of test 3, and tests 4 and 6 over the incident angles 5-85
-// degrees, the micro-slip range included (where the paper compares with its codes and FEM and
-// this repository holds no reference). The setups are those of test_chung_ooi.
+// against the input restitution of test 3, tests 4, 6 and 8 over the incident angles 5-85
+// degrees and test 5 over V_t/(mu V_n) = 0-20, the micro-slip ranges included (where the
+// paper compares with its codes and FEM: figures.py sets crumble beside its digitised curves,
+// paper_curves.csv). The setups are those of test_chung_ooi.
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -101,6 +102,30 @@ int main(int argc, char** argv) {
       const double e = u.z() / vn, Vs = -R * w, Vs_after = u.x() - R * seen.sim.scene.w[0].y();
       std::fprintf(f, "%d,%.9g,%.9g,%.9g\n", deg, e, 3.5 * mu * (1.0 + e) * vn / (R * w), -Vs_after / Vs);
     }
+    std::fclose(f);
+
+    // Test 5: the contact point's recoil V_s'/(mu V_n') and the spin R w'/(mu V_n) against
+    // x = V_t/(mu V_n) (mu = 0.3, elastic), steel and polyethylene.
+    f = open(dir + "/test5.csv", "material,x,e_n,recoil,spin");
+    for (const Material& m : {kSteel, kPolyethylene})
+      for (int k = 0; k <= 44; ++k) {
+        const double x = k <= 32 ? 0.25 * k : 8.0 + (k - 32);  // 0 to 8 in steps of 0.25, then 1 to 20
+        const Test5 r = run_test5(m, x);
+        std::fprintf(f, "%s,%.9g,%.9g,%.9g,%.9g\n", m.name, x, r.e, r.recoil, r.spin);
+      }
+    std::fclose(f);
+
+    // Test 8: beta = -V_s'/V_s against x = 3.5 mu (1 + e) v_n / V_s and the recoil tangent
+    // V_s'/V_n' against the incident tangent V_s/v_n (mu = 0.4, e = 0.5 without tension), Al alloy
+    // and nylon on the larger sphere, cases A and B.
+    f = open(dir + "/test8.csv", "material,case,theta_deg,e_n,x,beta,incident_tan,recoil_tan");
+    for (const Material& m : {kAlAlloy, kNylon})
+      for (bool case_a : {true, false})
+        for (int deg = 5; deg <= 85; deg += 5) {
+          const Test8 r = run_test8(m, case_a, deg);
+          std::fprintf(f, "%s,%s,%d,%.9g,%.9g,%.9g,%.9g,%.9g\n", m.name, case_a ? "A" : "B", deg, r.e, r.x, r.beta,
+                       std::tan(deg * std::numbers::pi / 180.0), r.recoil_tan);
+        }
     std::fclose(f);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

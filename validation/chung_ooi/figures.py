@@ -9,9 +9,14 @@ then draws into DIR:
   restitution.png  test 3: rebound ratio against the input coefficient of restitution
   oblique.png      test 4: tangential ratio, spin and rebound angle against the incident angle
   spin.png         test 6: the contact point's tangential ratio against 3.5 mu (1 + e) v_n / V_s
+  test5.png        test 5: the contact point's recoil and the spin against V_t/(mu V_n)
+  test8.png        test 8: beta against 3.5 mu (1 + e) v_n / V_s, and the recoil tangent
+and paper_comparison.csv: crumble against the paper's digitised curves of tests 5 and 8
+(paper_curves.csv, beside this script), one REPORTED row per digitised point, also printed.
 The reference lines are the closed forms (Hertz; the Coulomb impulse in gross sliding), which
-the paper's curves follow where they apply; its micro-slip curves (small angles) are not in
-this repository, so there crumble's points stand alone.
+the paper's curves follow where they apply. Tests 5 and 8 also carry the paper's curves as
+public implementations digitised them; tests 1-4 and 6 do not, there crumble's points stand
+alone in the micro-slip range.
 """
 import csv
 import math
@@ -136,6 +141,130 @@ def spin(d):
     plt.close(fig)
 
 
+PAPER = os.path.join(os.path.dirname(os.path.abspath(__file__)), "paper_curves.csv")
+# The band within which crumble counts as agreeing with a digitised point, set before the
+# comparison was drawn: three times the spread of two independent digitisations (test 5: 0.05
+# between the Kratos and PySPH readings of the steel and polyethylene curves; test 8: 0.01
+# between their readings of the Al alloy's case A).
+BAND = {"5": 0.15, "8": 0.03}
+
+
+def paper(test, quantity):
+    with open(PAPER, newline="") as f:
+        data = list(csv.DictReader(line for line in f if not line.startswith("#")))
+    out = {}
+    for r in data:
+        if r["test"] == test and r["quantity"] == quantity:
+            out.setdefault(r["series"], []).append((float(r["x"]), float(r["y"])))
+    if not out:
+        sys.exit(f"error: {PAPER} has no rows of test {test}, {quantity}: restore the file from the repository")
+    return out
+
+
+def interpolate(curve, x):
+    """crumble's value at x, linear between its two neighbouring points (curve sorted by x); None
+    outside the swept range."""
+    for (x0, y0), (x1, y1) in zip(curve, curve[1:]):
+        if x0 <= x <= x1:
+            return y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+    return None
+
+
+def compare(out, test, quantity, series, digitised, curve, judged_range):
+    """One REPORTED row per digitised point inside crumble's sweep: the paper's value, crumble's,
+    the difference and whether it lies within the band; judged_range(x) says whether test_chung_ooi
+    judges that x against the closed form (gross sliding)."""
+    band = BAND[test]
+    for x, y in digitised:
+        c = interpolate(curve, x)
+        if c is None:
+            continue
+        verdict = "agrees" if abs(c - y) <= band else "differs"
+        regime = "gross sliding" if judged_range(x) else "micro-slip"
+        out.append((test, quantity, series, x, y, c, c - y, band, regime, verdict))
+        print(f"REPORTED | test {test}, {series}, {quantity} at x = {x:.3f} ({regime}) | paper {y:.3f} | "
+              f"crumble {c:.3f} | difference {c - y:+.3f} | band {band} | {verdict}")
+
+
+def test5(d, out):
+    data = rows(os.path.join(d, "test5.csv"))
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.5))
+    marks = {"steel": ("o", "tab:blue"), "polyethylene": ("s", "tab:red"), "FEM": ("^", "k")}
+    for ax, q in zip(axes, ("recoil", "spin")):
+        for series, pts in paper("5", q).items():
+            mark, colour = marks[series]
+            label = "paper, FEM" if series == "FEM" else f"paper (DEM), {series}"
+            ax.plot([a for a, _ in pts], [b for _, b in pts], mark + "--", color=colour, mfc=colour, ms=4, lw=0.8,
+                    alpha=0.6, label=label + " (digitised)")
+        for mat in ("steel", "polyethylene"):
+            sel = [r for r in data if r["material"] == mat]
+            curve = [(float(r["x"]), float(r[q])) for r in sel]
+            mark, colour = marks[mat]
+            ax.plot([a for a, _ in curve], [b for _, b in curve], mark, color=colour, mfc="none",
+                    label=f"crumble, {mat}")
+            for series, pts in paper("5", q).items():
+                if series in (mat, "FEM"):
+                    compare(out, "5", q, f"{mat} against the paper's {series}", pts, curve, lambda x: x >= 8.0)
+    # Gross sliding with e = 1 and the arm R: recoil = x - 7, spin = -5 (test_chung_ooi adds the
+    # arm R - Un/2, 0.3% and 1.1% of the spin).
+    xs = [7 + 0.5 * k for k in range(27)]
+    axes[0].plot(xs, [x - 7 for x in xs], "k-", lw=1.2, label="gross sliding: x - 7")
+    axes[1].plot([5.8, 20], [-5, -5], "k-", lw=1.2, label="gross sliding: -5")
+    axes[0].set_ylabel("recoil V_s'/(mu V_n')")
+    axes[1].set_ylabel("spin R w'/(mu V_n)")
+    for ax in axes:
+        ax.set_xlabel("normalised incident angle V_t/(mu V_n)")
+        ax.legend(fontsize=7)
+    axes[0].set_xlim(0, 14)
+    axes[1].set_xlim(0, 20)
+    fig.suptitle("Chung and Ooi test 5: oblique impact at v_n = 5 m/s, mu = 0.3, e = 1, R = 10 um")
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, "test5.png"), dpi=120)
+    plt.close(fig)
+
+
+def test8(d, out):
+    data = rows(os.path.join(d, "test8.csv"))
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.5))
+    styles = {"Al alloy A": ("o", "tab:blue"), "Al alloy B": ("s", "tab:green"), "nylon": ("^", "tab:red"),
+              "Al alloy, test 6": ("x", "0.5")}
+    digitised = paper("8", "beta")
+    for series, pts in digitised.items():
+        mark, colour = styles[series]
+        label = series.replace(" A", ", case A").replace(" B", ", case B")
+        axes[0].plot([a for a, _ in pts], [b for _, b in pts], mark + "--", color=colour, mfc=colour, ms=4, lw=0.8,
+                     alpha=0.6, label=f"paper, {label} (digitised)")
+    for mat in ("Al alloy", "nylon"):
+        for case in ("A", "B"):
+            sel = sorted((r for r in data if r["material"] == mat and r["case"] == case), key=lambda r: float(r["x"]))
+            mark, colour = styles["nylon" if mat == "nylon" else f"{mat} {case}"]
+            fill = "none" if case == "A" else colour
+            curve = [(float(r["x"]), float(r["beta"])) for r in sel]
+            axes[0].plot([a for a, _ in curve], [b for _, b in curve], mark, color=colour, mfc=fill, ms=7,
+                         label=f"crumble, {mat}, case {case}")
+            axes[1].plot([float(r["incident_tan"]) for r in sel], [float(r["recoil_tan"]) for r in sel], mark,
+                         color=colour, mfc=fill, ms=7, label=f"crumble, {mat}, case {case}")
+            ref = "nylon" if mat == "nylon" else f"{mat} {case}"
+            compare(out, "8", "beta", f"{mat}, case {case}", digitised[ref], curve, lambda x: x < 1.0)
+    e = sum(float(r["e_n"]) for r in data) / len(data)
+    mu = 0.4
+    axes[0].plot([0, 1], [-1, 0], "k-", lw=1.2, label="gross sliding: beta = x - 1")
+    t0 = 3.5 * mu * (1 + e)
+    axes[1].plot([t0, 12], [0, (12 - t0) / e], "k-", lw=1.2, label="gross sliding: (tan - 3.5 mu (1 + e))/e")
+    axes[0].set_xlim(0, 25)
+    axes[0].set_xlabel("3.5 mu (1 + e) v_n / V_s")
+    axes[0].set_ylabel("beta = -V_s'/V_s")
+    axes[1].set_xlim(0, 12)
+    axes[1].set_xlabel("tangent of the incident angle V_s/v_n")
+    axes[1].set_ylabel("tangent of the recoil angle V_s'/V_n'")
+    for ax in axes:
+        ax.legend(fontsize=7)
+    fig.suptitle("Chung and Ooi test 8: spinning sphere (R 0.1 m) on a sphere of R 0.5 m, 1000 times as dense")
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, "test8.png"), dpi=120)
+    plt.close(fig)
+
+
 def main(argv):
     args = argv[1:]
     curves = None
@@ -147,14 +276,21 @@ def main(argv):
     os.makedirs(d, exist_ok=True)
     if curves:
         subprocess.run([curves, d], check=True)
-    for name in ("force_time.csv", "restitution.csv", "oblique.csv", "spin.csv"):
+    for name in ("force_time.csv", "restitution.csv", "oblique.csv", "spin.csv", "test5.csv", "test8.csv"):
         if not os.path.exists(os.path.join(d, name)):
             sys.exit(f"error: {d}/{name} is missing; run with --curves build/bin/chung_ooi_curves")
     force_time(d)
     restitution(d)
     oblique(d)
     spin(d)
-    for name in ("force_time.png", "restitution.png", "oblique.png", "spin.png"):
+    out = []
+    test5(d, out)
+    test8(d, out)
+    with open(os.path.join(d, "paper_comparison.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["test", "quantity", "series", "x", "paper", "crumble", "difference", "band", "regime", "verdict"])
+        w.writerows(out)
+    for name in ("force_time.png", "restitution.png", "oblique.png", "spin.png", "test5.png", "test8.png"):
         size = os.path.getsize(os.path.join(d, name))
         if size < 10000:
             sys.exit(f"error: {d}/{name} has {size} bytes: the figure is empty")
