@@ -170,17 +170,18 @@ def interpolate(curve, x):
     return None
 
 
-def compare(out, test, quantity, series, digitised, curve, judged_range):
+def compare(out, test, quantity, series, digitised, curve, sliding):
     """One REPORTED row per digitised point inside crumble's sweep: the paper's value, crumble's,
-    the difference and whether it lies within the band; judged_range(x) says whether test_chung_ooi
-    judges that x against the closed form (gross sliding)."""
+    the difference and whether it lies within the band; sliding(x) says whether the contact slides
+    throughout at x for sure (the contact point still moving forward as the bodies part), where the
+    closed form holds and test_chung_ooi judges it."""
     band = BAND[test]
     for x, y in digitised:
         c = interpolate(curve, x)
         if c is None:
             continue
         verdict = "agrees" if abs(c - y) <= band else "differs"
-        regime = "gross sliding" if judged_range(x) else "micro-slip"
+        regime = "gross sliding" if sliding(x) else "micro-slip"
         out.append((test, quantity, series, x, y, c, c - y, band, regime, verdict))
         print(f"REPORTED | test {test}, {series}, {quantity} at x = {x:.3f} ({regime}) | paper {y:.3f} | "
               f"crumble {c:.3f} | difference {c - y:+.3f} | band {band} | {verdict}")
@@ -204,7 +205,7 @@ def test5(d, out):
                     label=f"crumble, {mat}")
             for series, pts in paper("5", q).items():
                 if series in (mat, "FEM"):
-                    compare(out, "5", q, f"{mat} against the paper's {series}", pts, curve, lambda x: x >= 8.0)
+                    compare(out, "5", q, f"{mat} against the paper's {series}", pts, curve, lambda x: x >= 7.0)
     # Gross sliding with e = 1 and the arm R: recoil = x - 7, spin = -5 (test_chung_ooi adds the
     # arm R - Un/2, 0.3% and 1.1% of the spin).
     xs = [7 + 0.5 * k for k in range(27)]
@@ -216,6 +217,7 @@ def test5(d, out):
         ax.set_xlabel("normalised incident angle V_t/(mu V_n)")
         ax.legend(fontsize=7)
     axes[0].set_xlim(0, 14)
+    axes[0].set_ylim(-4, 7)
     axes[1].set_xlim(0, 20)
     fig.suptitle("Chung and Ooi test 5: oblique impact at v_n = 5 m/s, mu = 0.3, e = 1, R = 10 um")
     fig.tight_layout()
@@ -227,7 +229,7 @@ def test8(d, out):
     data = rows(os.path.join(d, "test8.csv"))
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.5))
     styles = {"Al alloy A": ("o", "tab:blue"), "Al alloy B": ("s", "tab:green"), "nylon": ("^", "tab:red"),
-              "Al alloy, test 6": ("x", "0.5")}
+              "Al alloy test 6": ("x", "0.5")}
     digitised = paper("8", "beta")
     for series, pts in digitised.items():
         mark, colour = styles[series]
@@ -238,14 +240,15 @@ def test8(d, out):
         for case in ("A", "B"):
             sel = sorted((r for r in data if r["material"] == mat and r["case"] == case), key=lambda r: float(r["x"]))
             mark, colour = styles["nylon" if mat == "nylon" else f"{mat} {case}"]
-            fill = "none" if case == "A" else colour
+            # Case A open and large, case B filled and small: crumble's two cases coincide.
+            fill, size = ("none", 9) if case == "A" else (colour, 4)
             curve = [(float(r["x"]), float(r["beta"])) for r in sel]
-            axes[0].plot([a for a, _ in curve], [b for _, b in curve], mark, color=colour, mfc=fill, ms=7,
+            axes[0].plot([a for a, _ in curve], [b for _, b in curve], mark, color=colour, mfc=fill, ms=size,
                          label=f"crumble, {mat}, case {case}")
             axes[1].plot([float(r["incident_tan"]) for r in sel], [float(r["recoil_tan"]) for r in sel], mark,
-                         color=colour, mfc=fill, ms=7, label=f"crumble, {mat}, case {case}")
+                         color=colour, mfc=fill, ms=size, label=f"crumble, {mat}, case {case}")
             ref = "nylon" if mat == "nylon" else f"{mat} {case}"
-            compare(out, "8", "beta", f"{mat}, case {case}", digitised[ref], curve, lambda x: x < 1.0)
+            compare(out, "8", "beta", f"{mat}, case {case}", digitised[ref], curve, lambda x: x <= 1.0)
     e = sum(float(r["e_n"]) for r in data) / len(data)
     mu = 0.4
     axes[0].plot([0, 1], [-1, 0], "k-", lw=1.2, label="gross sliding: beta = x - 1")
@@ -254,7 +257,8 @@ def test8(d, out):
     axes[0].set_xlim(0, 25)
     axes[0].set_xlabel("3.5 mu (1 + e) v_n / V_s")
     axes[0].set_ylabel("beta = -V_s'/V_s")
-    axes[1].set_xlim(0, 12)
+    axes[1].set_xlim(0, 8)
+    axes[1].set_ylim(-2, 10)
     axes[1].set_xlabel("tangent of the incident angle V_s/v_n")
     axes[1].set_ylabel("tangent of the recoil angle V_s'/V_n'")
     for ax in axes:
