@@ -40,7 +40,7 @@
 #include <string>
 #include <vector>
 
-#include "core/lanes_avx512.hpp"
+#include "lanes/lane8.hpp"
 #include "engine/scene_build.hpp"
 #include "io/checkpoint.hpp"
 #include "io/prepared.hpp"
