@@ -5,7 +5,7 @@ if(CRUMBLE_VTK)
   target_link_libraries(crumble_frames PUBLIC crumble_engine crumble_vtk)
 endif()
 # The oracle: published cases for other codes and the judge of their results (above the engine).
-add_library(crumble_oracle STATIC src/oracle/oracle.cpp)
+add_library(crumble_oracle STATIC src/oracle/oracle.cpp src/oracle/yade_script.cpp)
 target_link_libraries(crumble_oracle PUBLIC crumble_core)
 add_executable(crumble src/cli/main.cpp)
 # The commit the binary was configured from, recorded in summary.json.
@@ -35,8 +35,9 @@ endif()
 if(CRUMBLE_TESTS)
   add_test(NAME cli COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/test_cli.sh ${PROJECT_SOURCE_DIR}
            $<TARGET_FILE:crumble> ${CMAKE_BINARY_DIR}/cli-test)
+  # The YADE scripts run through a stand-in of YADE's Python interface (no YADE needed).
   add_test(NAME oracle COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/test_oracle.sh $<TARGET_FILE:crumble>
-           ${CMAKE_BINARY_DIR}/oracle-test)
+           ${CMAKE_BINARY_DIR}/oracle-test ${PROJECT_SOURCE_DIR}/tests/cli/yade_standin.py)
 endif()
 
 if(CRUMBLE_TESTS)

@@ -26,6 +26,7 @@
 #include "io/run_output.hpp"
 #include "io/scene_toml.hpp"
 #include "oracle/oracle.hpp"
+#include "oracle/yade_script.hpp"
 #ifdef CRUMBLE_HAVE_VTK
 #include "io/scene_frames.hpp"
 #include "io/vtk_read.hpp"
@@ -426,9 +427,10 @@ int cmd_analyze(const std::string& path, double density) {
 // crumble oracle list | export CASE|all DIR [--for crumble|lammps|yade] | judge CASE DIR
 // (docs/ORACLE.md).
 int cmd_oracle_list() {
-  std::printf("%-26s %-8s %s\n", "case", "lammps", "what");
+  std::printf("%-26s %-8s %-8s %s\n", "case", "lammps", "yade", "what");
   for (const oracle::Case& c : oracle::cases())
-    std::printf("%-26s %-8s %s\n", c.name.c_str(), c.lammps_cannot.empty() ? "yes" : "no", c.summary.c_str());
+    std::printf("%-26s %-8s %-8s %s\n", c.name.c_str(), c.lammps_cannot.empty() ? "yes" : "no",
+                c.yade_cannot.empty() ? "yes" : "no", c.summary.c_str());
   return 0;
 }
 
@@ -442,10 +444,6 @@ int cmd_oracle_export(const std::string& name, const std::string& dir, const std
     std::fprintf(stderr, "error: no oracle case '%s'; `crumble oracle list` names them\n", name.c_str());
     return 2;
   }
-  if (peer == "yade") {
-    std::fprintf(stderr, "error: this crumble writes no YADE scripts yet; export --for crumble or --for lammps\n");
-    return 2;
-  }
   int skipped = 0;
   for (const oracle::Case* c : chosen) {
     const std::string folder = dir + "/" + c->name;
@@ -454,11 +452,17 @@ int cmd_oracle_export(const std::string& name, const std::string& dir, const std
       ++skipped;
       continue;
     }
+    if (peer == "yade" && !c->yade_cannot.empty()) {
+      std::printf("%-26s not exported for YADE: %s\n", c->name.c_str(), c->yade_cannot.c_str());
+      ++skipped;
+      continue;
+    }
     std::filesystem::create_directories(folder);
     write_text(folder, "expected.json", oracle::expected_json(*c));
-    if (peer == "lammps") write_text(folder, "in.lammps", oracle::lammps_deck(*c));
-    else write_text(folder, "scene.toml", oracle::crumble_scene(*c));
-    std::printf("%-26s %s/%s\n", c->name.c_str(), folder.c_str(), peer == "lammps" ? "in.lammps" : "scene.toml");
+    const char* file = peer == "lammps" ? "in.lammps" : peer == "yade" ? "case.py" : "scene.toml";
+    write_text(folder, file,
+               peer == "lammps" ? oracle::lammps_deck(*c) : peer == "yade" ? oracle::yade_script(*c) : oracle::crumble_scene(*c));
+    std::printf("%-26s %s/%s\n", c->name.c_str(), folder.c_str(), file);
   }
   // A single case that the peer cannot express is an error; `all` exports what it can.
   return name != "all" && skipped > 0 ? 2 : 0;
@@ -504,7 +508,7 @@ int main(int argc, char** argv) {
   oracle_cmd->require_subcommand(1);
   CLI::App* oracle_list = oracle_cmd->add_subcommand("list", "the cases, and which peers can run them");
   std::string oracle_case, oracle_dir, peer = "crumble";
-  CLI::App* oracle_export = oracle_cmd->add_subcommand("export", "write DIR/CASE/ (scene.toml or in.lammps, expected.json)");
+  CLI::App* oracle_export = oracle_cmd->add_subcommand("export", "write DIR/CASE/ (scene.toml, in.lammps or case.py, expected.json)");
   oracle_export->add_option("case", oracle_case, "a case of `crumble oracle list`, or all")->required()->type_name("CASE");
   oracle_export->add_option("dir", oracle_dir, "the folder the case folders go into")->required()->type_name("DIR");
   oracle_export->add_option("--for", peer, "the code that runs it")->check(CLI::IsMember({"crumble", "lammps", "yade"}));

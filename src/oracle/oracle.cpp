@@ -10,6 +10,7 @@
 
 #include "core/number_text.hpp"
 #include "oracle/hertz_impact.hpp"
+#include "oracle/yade_script.hpp"
 
 namespace crumble::oracle {
 
@@ -77,6 +78,7 @@ std::vector<Case> make_cases() {
   Case d = impact("co3_al_oxide_e05", "Chung-Ooi test 3: Al oxide sphere at 3.9 m/s with e = 0.5", "Al oxide", 3.8e11,
                   0.23, 4000.0, 0.0025, 3.9, 0.0, 0.0, 0.5);
   d.lammps_cannot = kNoTsujiDamping;
+  d.yade_cannot = kYadeDashpotNeverPulls;
   v.push_back(d);
   Case o = impact("co4_al_oxide_45", "Chung-Ooi test 4: Al oxide sphere at 3.9 m/s, 45 degrees, mu 0.092, e 0.98",
                   "Al oxide", 3.8e11, 0.23, 4000.0, 0.0025, 3.9, 45.0, 0.092, 0.98);

@@ -29,6 +29,7 @@ struct Case {
   long steps = 0;                 // enough to leave the plane
   std::vector<Quantity> quantities;
   std::string lammps_cannot;      // empty: Debian 12's LAMMPS can run it; else why not
+  std::string yade_cannot;        // empty: YADE 2023.02a can run it (oracle/yade_script.hpp); else why not
 };
 
 const std::vector<Case>& cases();

@@ -1,18 +1,22 @@
 #!/bin/sh
-# crumble oracle: the cases export as crumble scenes and as LAMMPS decks (where LAMMPS can
-# express them, else the export says why), each run is judged PASS against its expected
-# values, a spoilt result is judged FAIL (exit 1), and unknown cases and peers are refused.
-# The LAMMPS part runs Debian's lmp (tools/install-deps.sh installs it).
-# Usage: test_oracle.sh CRUMBLE WORKDIR
+# crumble oracle: the cases export as crumble scenes, LAMMPS decks and YADE scripts (where the
+# peer can express them, else the export says why), each run is judged PASS against its expected
+# values, a spoilt result is judged FAIL (exit 1), and unknown cases are refused.
+# The LAMMPS part runs Debian's lmp (tools/install-deps.sh installs it). The YADE scripts run
+# here without YADE, through tests/cli/yade_standin.py (tools/oracle-yade.sh runs them in YADE).
+# Usage: test_oracle.sh CRUMBLE WORKDIR YADE_STANDIN
 set -u
 crumble=$1
 work=$2
+standin=$3
 rm -rf "$work"; mkdir -p "$work"
 fail() { echo "FAIL: $*"; exit 1; }
 
 "$crumble" oracle list > "$work/list" || fail "oracle list failed"
 grep -q "^co2_al_alloy .*yes" "$work/list" || fail "oracle list: no co2_al_alloy for LAMMPS: $(cat "$work/list")"
 grep -q "^co3_al_oxide_e05 .*no" "$work/list" || fail "oracle list: co3_al_oxide_e05 should say LAMMPS cannot"
+yade_cases=$(awk 'NR > 1 && $3 == "yes" { print $1 }' "$work/list")
+[ "$(echo $yade_cases | wc -w)" = 7 ] || fail "oracle list: YADE should run 7 cases: $(cat "$work/list")"
 
 # crumble's own runs of every case pass.
 "$crumble" oracle export all "$work/crumble" > "$work/export.log" || fail "export --for crumble failed"
@@ -34,14 +38,42 @@ awk -F, 'BEGIN { OFS = "," } NR == 1 { for (k = 1; k <= NF; ++k) if ($k == "plan
 [ "$code" = 1 ] || fail "a 1% force error judged with exit $code: $(cat "$work/spoilt.log")"
 grep -q "^peak_force .*FAIL" "$work/spoilt.log" || fail "peak_force not failed: $(cat "$work/spoilt.log")"
 
-# Refusals: an unknown case, a case LAMMPS cannot express, YADE.
+# YADE: every case it expresses is written as case.py, valid Python, whose constants are the
+# case's (as crumble's scene has them), and which, run against the stand-in of YADE's interface,
+# gives YADE crumble's contact coefficients and writes trace.csv in the judged layout; the case
+# it cannot express is refused naming why, and nothing is written for it.
+"$crumble" oracle export all "$work/yade" --for yade > "$work/yade.log"; code=$?
+[ "$code" = 0 ] || fail "export all --for yade: exit $code: $(cat "$work/yade.log")"
+grep -q "^co3_al_oxide_e05 .*not exported for YADE: .*never lets the dashpot pull" "$work/yade.log" ||
+  fail "export all --for yade: co3_al_oxide_e05 not refused with its reason: $(cat "$work/yade.log")"
+[ ! -e "$work/yade/co3_al_oxide_e05" ] || fail "co3_al_oxide_e05: a folder written for YADE"
+scene_value() { sed -n "s/^$1 = \[*\([^],]*\).*/\1/p" "$work/crumble/$c/scene.toml" | head -1; }
+script_value() { sed -n "s/^$1 = (*\([^ ,)]*\).*/\1/p" "$work/yade/$c/case.py"; }
+for c in $yade_cases; do
+  d="$work/yade/$c"
+  [ -f "$d/case.py" ] && [ -f "$d/expected.json" ] || fail "$c: case.py or expected.json not written for YADE"
+  python3 -m py_compile "$d/case.py" || fail "$c: case.py is not valid Python"
+  for pair in E:young_modulus NU:poisson_ratio DENSITY:density R:radius VELOCITY:velocity FRICTION:friction \
+              DT:dt STEPS:steps; do
+    [ "$(script_value "${pair%%:*}")" = "$(scene_value "${pair#*:}")" ] ||
+      fail "$c: case.py has ${pair%%:*} = $(script_value "${pair%%:*}"), the scene ${pair#*:} = $(scene_value "${pair#*:}")"
+  done
+  e=$(scene_value restitution)
+  [ "$(script_value RESTITUTION)" = "${e:-1}" ] || fail "$c: case.py's RESTITUTION is not the scene's ${e:-1}"
+  (cd "$d" && python3 "$standin" case.py > standin.log 2>&1) || fail "$c: case.py against the stand-in: $(cat "$d/standin.log")"
+  [ "$(head -1 "$d/trace.csv")" = "time,force,vn,vt,spin" ] || fail "$c: trace.csv header: $(head -1 "$d/trace.csv")"
+  [ "$(($(wc -l < "$d/trace.csv") - 1))" = "$(script_value STEPS)" ] || fail "$c: trace.csv has not one row per step"
+done
+"$crumble" oracle export co3_al_oxide_e05 "$work/y1" --for yade > "$work/out" 2>&1; code=$?
+[ "$code" = 2 ] && grep -q "not exported for YADE: .*never lets the dashpot pull" "$work/out" && [ ! -e "$work/y1/co3_al_oxide_e05" ] ||
+  fail "a case YADE cannot express: exit $code: $(cat "$work/out")"
+
+# Refusals: an unknown case, a case LAMMPS cannot express.
 "$crumble" oracle judge no_such_case "$work" > "$work/out" 2>&1; code=$?
 [ "$code" = 2 ] && grep -q "no oracle case 'no_such_case'" "$work/out" || fail "unknown case: exit $code: $(cat "$work/out")"
 "$crumble" oracle export co3_al_oxide_e05 "$work/l" --for lammps > "$work/out" 2>&1; code=$?
 [ "$code" = 2 ] && grep -q "not exported for LAMMPS" "$work/out" && [ ! -e "$work/l/co3_al_oxide_e05/in.lammps" ] ||
   fail "a case LAMMPS cannot express: exit $code: $(cat "$work/out")"
-"$crumble" oracle export co2_al_alloy "$work/y" --for yade > "$work/out" 2>&1; code=$?
-[ "$code" = 2 ] && grep -q "no YADE scripts" "$work/out" || fail "--for yade: exit $code: $(cat "$work/out")"
 
 # LAMMPS: every case it can express, run with Debian's lmp and judged.
 command -v lmp > /dev/null || fail "lmp (Debian's lammps) is not installed: run tools/install-deps.sh"
@@ -55,4 +87,4 @@ for d in "$work"/lammps/*/; do
   n=$((n + 1))
 done
 [ "$n" -ge 6 ] || fail "only $n cases ran in LAMMPS"
-echo "ok: $(echo $cases | wc -w) cases judged for crumble, $n for LAMMPS"
+echo "ok: $(echo $cases | wc -w) cases judged for crumble, $n for LAMMPS, $(echo $yade_cases | wc -w) YADE scripts checked"
