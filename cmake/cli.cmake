@@ -35,9 +35,11 @@ endif()
 if(CRUMBLE_TESTS)
   add_test(NAME cli COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/test_cli.sh ${PROJECT_SOURCE_DIR}
            $<TARGET_FILE:crumble> ${CMAKE_BINARY_DIR}/cli-test)
-  # The YADE scripts run through a stand-in of YADE's Python interface (no YADE needed).
+  # The YADE scripts run through a stand-in of YADE's Python interface (no YADE needed), and
+  # tools/oracle-yade.sh (which runs them in YADE) is checked for its refusals.
   add_test(NAME oracle COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/test_oracle.sh $<TARGET_FILE:crumble>
-           ${CMAKE_BINARY_DIR}/oracle-test ${PROJECT_SOURCE_DIR}/tests/cli/yade_standin.py)
+           ${CMAKE_BINARY_DIR}/oracle-test ${PROJECT_SOURCE_DIR}/tests/cli/yade_standin.py
+           ${PROJECT_SOURCE_DIR}/tools/oracle-yade.sh)
 endif()
 
 if(CRUMBLE_TESTS)

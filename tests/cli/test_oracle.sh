@@ -4,11 +4,13 @@
 # values, a spoilt result is judged FAIL (exit 1), and unknown cases are refused.
 # The LAMMPS part runs Debian's lmp (tools/install-deps.sh installs it). The YADE scripts run
 # here without YADE, through tests/cli/yade_standin.py (tools/oracle-yade.sh runs them in YADE).
-# Usage: test_oracle.sh CRUMBLE WORKDIR YADE_STANDIN
+# tools/oracle-yade.sh's refusals are checked too (no DIR; no yade on the PATH).
+# Usage: test_oracle.sh CRUMBLE WORKDIR YADE_STANDIN ORACLE_YADE_SH
 set -u
 crumble=$1
 work=$2
 standin=$3
+tool=$4
 rm -rf "$work"; mkdir -p "$work"
 fail() { echo "FAIL: $*"; exit 1; }
 
@@ -67,6 +69,14 @@ done
 "$crumble" oracle export co3_al_oxide_e05 "$work/y1" --for yade > "$work/out" 2>&1; code=$?
 [ "$code" = 2 ] && grep -q "not exported for YADE: .*never lets the dashpot pull" "$work/out" && [ ! -e "$work/y1/co3_al_oxide_e05" ] ||
   fail "a case YADE cannot express: exit $code: $(cat "$work/out")"
+
+# tools/oracle-yade.sh without DIR, and where no yade is on the PATH: exit 2, saying what to do.
+sh "$tool" > "$work/out" 2>&1; code=$?
+[ "$code" = 2 ] && grep -q "^usage: tools/oracle-yade.sh DIR" "$work/out" || fail "oracle-yade.sh without DIR: exit $code: $(cat "$work/out")"
+mkdir -p "$work/no-yade" && ln -sf "$(command -v dirname)" "$work/no-yade/dirname"
+PATH="$work/no-yade" /bin/sh "$tool" "$work/t" --crumble "$crumble" > "$work/out" 2>&1; code=$?
+[ "$code" = 2 ] && grep -q "yade is not installed; on Debian 12: apt-get install -y --no-install-recommends yade" "$work/out" ||
+  fail "oracle-yade.sh without yade: exit $code: $(cat "$work/out")"
 
 # Refusals: an unknown case, a case LAMMPS cannot express.
 "$crumble" oracle judge no_such_case "$work" > "$work/out" 2>&1; code=$?
