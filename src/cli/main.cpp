@@ -426,9 +426,10 @@ int cmd_analyze(const std::string& path, double density) {
 // crumble oracle list | export CASE|all DIR [--for crumble|lammps|yade] | judge CASE DIR
 // (docs/ORACLE.md).
 int cmd_oracle_list() {
-  std::printf("%-26s %-8s %s\n", "case", "lammps", "what");
+  std::printf("%-26s %-8s %-8s %s\n", "case", "family", "lammps", "what");
   for (const oracle::Case& c : oracle::cases())
-    std::printf("%-26s %-8s %s\n", c.name.c_str(), c.lammps_cannot.empty() ? "yes" : "no", c.summary.c_str());
+    std::printf("%-26s %-8s %-8s %s\n", c.name.c_str(), c.family.c_str(), c.lammps_cannot.empty() ? "yes" : "no",
+                c.summary.c_str());
   return 0;
 }
 
@@ -442,22 +443,20 @@ int cmd_oracle_export(const std::string& name, const std::string& dir, const std
     std::fprintf(stderr, "error: no oracle case '%s'; `crumble oracle list` names them\n", name.c_str());
     return 2;
   }
-  if (peer == "yade") {
-    std::fprintf(stderr, "error: this crumble writes no YADE scripts yet; export --for crumble or --for lammps\n");
-    return 2;
-  }
   int skipped = 0;
   for (const oracle::Case* c : chosen) {
     const std::string folder = dir + "/" + c->name;
-    if (peer == "lammps" && !c->lammps_cannot.empty()) {
-      std::printf("%-26s not exported for LAMMPS: %s\n", c->name.c_str(), c->lammps_cannot.c_str());
+    const std::string& cannot = peer == "lammps" ? c->lammps_cannot : peer == "yade" ? c->yade_cannot : std::string();
+    if (!cannot.empty()) {
+      std::printf("%-26s not exported for %s: %s\n", c->name.c_str(), peer == "lammps" ? "LAMMPS" : "YADE",
+                  cannot.c_str());
       ++skipped;
       continue;
     }
     std::filesystem::create_directories(folder);
     write_text(folder, "expected.json", oracle::expected_json(*c));
-    if (peer == "lammps") write_text(folder, "in.lammps", oracle::lammps_deck(*c));
-    else write_text(folder, "scene.toml", oracle::crumble_scene(*c));
+    if (peer == "lammps") write_text(folder, "in.lammps", c->lammps);
+    else write_text(folder, "scene.toml", c->scene);
     std::printf("%-26s %s/%s\n", c->name.c_str(), folder.c_str(), peer == "lammps" ? "in.lammps" : "scene.toml");
   }
   // A single case that the peer cannot express is an error; `all` exports what it can.

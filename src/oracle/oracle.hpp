@@ -1,8 +1,13 @@
-// crumble as a test oracle for other DEM codes: published single-contact cases with their
-// expected quantities and tolerances, exported as a crumble scene or a LAMMPS input deck, and a
-// judge that reads what the other code wrote (docs/ORACLE.md has the layouts).
+// crumble as a test oracle for other DEM codes: cases with their expected quantities and
+// tolerances, exported as a crumble scene (and a LAMMPS input deck where LAMMPS can express the
+// case), and a judge that reads what the other code wrote (docs/ORACLE.md has the layouts).
+// The cases come in families (impact_cases.hpp, bond_cases.hpp, crush_cases.hpp); a case holds
+// what every family shares, and its family's observer reads a run of it.
 #pragma once
+#include <cstdio>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace crumble::oracle {
@@ -18,8 +23,7 @@ struct Quantity {
 // A sphere hitting a rigid plane z = 0 (Chung and Ooi's tests 2-4, "Benchmark tests for
 // verifying discrete element modelling codes at particle impact level"): Hertz-Mindlin with
 // Coulomb friction, dashpots from the restitution e (1: none), no gravity, no local damping.
-struct Case {
-  std::string name, summary;
+struct Impact {
   std::string material;
   double E = 0, nu = 0, rho = 0;  // Pa, -, kg/m^3 of the sphere (the plane is rigid)
   double R = 0;                   // m
@@ -27,24 +31,40 @@ struct Case {
   double mu = 0, e = 1;
   double dt = 0;                  // s, 1/2000 of Hertz's contact duration
   long steps = 0;                 // enough to leave the plane
+};
+
+// What a run of a case shows: one value per quantity (NaN where the run does not show it),
+// and the files read.
+struct Observed {
+  std::vector<std::pair<std::string, double>> values;  // by quantity name
+  std::string source;
+};
+
+struct Case;
+// Reads a run of the case in DIR: the other code's DIR/trace.csv (the family's layout,
+// docs/ORACLE.md) or, without it, crumble's run folder DIR/out. Throws std::runtime_error
+// naming the file and what is missing.
+using Observer = Observed (*)(const Case& c, const std::string& dir);
+
+struct Case {
+  std::string name, summary;
+  std::string family;                 // impact, bond, crush
+  std::string scene;                  // scene.toml: the case for crumble
+  std::string lammps;                 // in.lammps; empty where lammps_cannot says why
   std::vector<Quantity> quantities;
-  std::string lammps_cannot;      // empty: Debian 12's LAMMPS can run it; else why not
+  std::string results;                // expected.json's "results": the trace.csv layout, in words
+  std::string lammps_cannot;          // empty: Debian 12's LAMMPS can run it; else why not
+  std::string yade_cannot;            // why no YADE script is written
+  Observer observer = nullptr;
+  std::optional<Impact> impact;       // the impact family's parameters
 };
 
 const std::vector<Case>& cases();
 const Case* find_case(const std::string& name);
 
-std::string crumble_scene(const Case& c);  // scene.toml
-std::string lammps_deck(const Case& c);    // in.lammps (only where lammps_cannot is empty)
 std::string expected_json(const Case& c);  // expected.json
 
-// What a run of the case shows, from DIR/trace.csv (time,force,vn,vt,spin: the other code's,
-// docs/ORACLE.md) or, without it, from crumble's run folder DIR/out (walls.csv, final.csv).
-// Throws std::runtime_error naming the file and what is missing.
-struct Observed {
-  std::vector<std::pair<std::string, double>> values;  // by quantity name
-  std::string source;                                   // the files read
-};
+// The family's observer on DIR.
 Observed observe(const Case& c, const std::string& dir);
 
 // Prints one line per quantity (expected, observed, tolerance, PASS/FAIL) and a count line;
