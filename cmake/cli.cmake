@@ -5,7 +5,8 @@ if(CRUMBLE_VTK)
   target_link_libraries(crumble_frames PUBLIC crumble_engine crumble_vtk)
 endif()
 # The oracle: published cases for other codes and the judge of their results (above the engine).
-add_library(crumble_oracle STATIC src/oracle/oracle.cpp src/oracle/csv_table.cpp src/oracle/impact_cases.cpp)
+add_library(crumble_oracle STATIC src/oracle/oracle.cpp src/oracle/csv_table.cpp src/oracle/impact_cases.cpp
+            src/oracle/paper_materials.cpp src/oracle/bonded_pair.cpp src/oracle/bond_cases.cpp)
 target_link_libraries(crumble_oracle PUBLIC crumble_core)
 add_executable(crumble src/cli/main.cpp)
 # The commit the binary was configured from, recorded in summary.json.

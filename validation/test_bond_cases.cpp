@@ -13,6 +13,8 @@
 
 #include "engine/scene_build.hpp"
 #include "io/scene_toml.hpp"
+#include "oracle/bonded_pair.hpp"
+#include "oracle/paper_materials.hpp"
 #include "support/scene_builders.hpp"
 
 using namespace crumble;
@@ -22,9 +24,10 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 // Table 1 of the paper: kn_bar = ks_bar = 4e12 N/m^3, sigma_c = tau_c = 1e8 Pa, lambda 0.5.
-constexpr double kKnBar = 4.0e12, kKsBar = 4.0e12, kSigmaC = 1.0e8, kTauC = 1.0e8;
-constexpr double kR = 5.0e-4;        // m, ball radius
-constexpr double kRb = 0.5 * kR;     // m, bond radius lambda r
+constexpr double kKnBar = oracle::kPaper.kn_bar, kKsBar = oracle::kPaper.ks_bar;
+constexpr double kSigmaC = oracle::kPaper.sigma_c, kTauC = oracle::kPaper.tau_c;
+constexpr double kR = oracle::kPairRadius;        // m, ball radius
+constexpr double kRb = oracle::kPaper.lambda * kR;  // m, bond radius lambda r
 constexpr double kA = kPi * kRb * kRb;                    // m^2
 constexpr double kI = kPi * kRb * kRb * kRb * kRb / 4.0;  // m^4
 constexpr double kJ = kPi * kRb * kRb * kRb * kRb / 2.0;  // m^4
@@ -39,22 +42,10 @@ BondMaterialSpec paper_bond(bool breakable) {
 }
 
 // Two balls of radius kR touching along x, bonded, both prescribed: ball 0 at the origin with
-// spin w0, ball 1 at (2r, 0, 0) with velocity v1 and spin w1. dt = 1e-8 s.
+// spin w0, ball 1 at (2r, 0, 0) with velocity v1 and spin w1. dt = 1e-8 s. The scene of the
+// oracle's bond cases (src/oracle/bonded_pair.hpp).
 SceneSpec prescribed_pair(const Array3& v1, const Array3& w0, const Array3& w1) {
-  SceneSpec s;
-  s.path = "<prescribed_pair>";
-  s.run.dt = 1.0e-8;  // both balls are fixed, so there is no critical step to take it from
-  s.run.local_damping = 0.0;
-  s.materials.push_back(glass(0.5));
-  s.bond_materials.push_back(paper_bond(true));
-  s.balls.push_back(ball({0, 0, 0}, kR));
-  s.balls.push_back(ball({2.0 * kR, 0, 0}, kR, v1));
-  s.balls[0].angular_velocity = w0;
-  s.balls[1].angular_velocity = w1;
-  for (BallSpec& b : s.balls) b.fixed = Fixity::both;
-  s.bonds.push_back({0, 1, 0, 0});
-  s.stages.push_back(free_stage(40000));
-  return s;
+  return read_scene_text(oracle::bonded_pair_scene("a held bonded pair", {v1, w0, w1}, 40000), "<prescribed_pair>");
 }
 
 // Steps until the first break (or max_steps); returns the number of steps taken.

@@ -9,5 +9,7 @@ namespace crumble::oracle {
 
 // Chung and Ooi's sphere-on-plane impacts (impact_cases.cpp).
 std::vector<Case> impact_cases();
+// Two balls joined by a parallel bond, driven to failure in one mode each (bond_cases.cpp).
+std::vector<Case> bond_cases();
 
 }  // namespace crumble::oracle

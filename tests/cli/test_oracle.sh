@@ -1,7 +1,8 @@
 #!/bin/sh
 # crumble oracle: the cases export as crumble scenes and as LAMMPS decks (where LAMMPS can
 # express them, else the export says why), each run is judged PASS against its expected
-# values, a spoilt result is judged FAIL (exit 1), and unknown cases and peers are refused.
+# values, spoilt results are judged FAIL (exit 1: a force 1% high, a bond 2% weaker), and
+# unknown cases and peers are refused.
 # The LAMMPS part runs Debian's lmp (tools/install-deps.sh installs it).
 # Usage: test_oracle.sh CRUMBLE WORKDIR
 set -u
@@ -34,6 +35,16 @@ awk -F, 'BEGIN { OFS = "," } NR == 1 { for (k = 1; k <= NF; ++k) if ($k == "plan
 [ "$code" = 1 ] || fail "a 1% force error judged with exit $code: $(cat "$work/spoilt.log")"
 grep -q "^peak_force .*FAIL" "$work/spoilt.log" || fail "peak_force not failed: $(cat "$work/spoilt.log")"
 
+# Each bond case with both strengths 2% lower fails on every quantity the strength sets.
+for c in $(sed -n '2,$s/^\(bond_[a-z]*\) .*/\1/p' "$work/list"); do
+  d="$work/spoilt/$c"; mkdir -p "$d"
+  (cd "$d" && "$crumble" run "$work/crumble/$c/scene.toml" --out out --set bond_material.pb.normal_strength=0.98e8 \
+     --set bond_material.pb.shear_strength=0.98e8 > run.log 2>&1) || fail "$c spoilt: crumble run failed"
+  "$crumble" oracle judge "$c" "$d" > "$d/judge.log"; code=$?
+  [ "$code" = 1 ] || fail "$c: a 2% weaker bond judged with exit $code: $(cat "$d/judge.log")"
+  [ "$(grep -c '_at_failure .*FAIL' "$d/judge.log")" = 3 ] || fail "$c: a 2% weaker bond not failed thrice: $(cat "$d/judge.log")"
+done
+
 # Refusals: an unknown case, a case LAMMPS cannot express, YADE.
 "$crumble" oracle judge no_such_case "$work" > "$work/out" 2>&1; code=$?
 [ "$code" = 2 ] && grep -q "no oracle case 'no_such_case'" "$work/out" || fail "unknown case: exit $code: $(cat "$work/out")"
@@ -42,6 +53,8 @@ grep -q "^peak_force .*FAIL" "$work/spoilt.log" || fail "peak_force not failed: 
   fail "a case LAMMPS cannot express: exit $code: $(cat "$work/out")"
 "$crumble" oracle export co2_al_alloy "$work/y" --for yade > "$work/out" 2>&1; code=$?
 [ "$code" = 2 ] && grep -q "no YADE scripts" "$work/out" || fail "--for yade: exit $code: $(cat "$work/out")"
+"$crumble" oracle export bond_twist "$work/y" --for yade > "$work/out" 2>&1; code=$?
+[ "$code" = 2 ] && grep -q "no YADE scripts for bonded cases" "$work/out" || fail "bond --for yade: exit $code: $(cat "$work/out")"
 
 # LAMMPS: every case it can express, run with Debian's lmp and judged.
 command -v lmp > /dev/null || fail "lmp (Debian's lammps) is not installed: run tools/install-deps.sh"
@@ -54,5 +67,5 @@ for d in "$work"/lammps/*/; do
   [ "$code" = 0 ] || fail "$c: LAMMPS judged $code: $(cat "$d/judge.log")"
   n=$((n + 1))
 done
-[ "$n" -ge 6 ] || fail "only $n cases ran in LAMMPS"
+[ "$n" -ge 7 ] || fail "only $n cases ran in LAMMPS"
 echo "ok: $(echo $cases | wc -w) cases judged for crumble, $n for LAMMPS"
