@@ -8,6 +8,7 @@
 #include "core/vec.hpp"
 #include "input/scene_spec.hpp"
 #include "specimen/exo_packing.hpp"
+#include "specimen/random.hpp"
 
 namespace crumble {
 
@@ -21,6 +22,13 @@ struct Specimen {
                                       // different agglomerates (0 if none overlap)
   double max_ball_overlap_rel = 0.0;  // largest such overlap / the smaller r of the pair
 };
+
+// Appends one agglomerate (MODEL (36)) to s: the template of ball radius R / 5 turned by a
+// rotation drawn from rng (random_rotation), centred on `centre` (m), then `removed` of its balls
+// drawn for removal (partial Fisher-Yates, `removed` draws of below()); the remaining balls
+// in template order with agglomerate index `id`, and the template's touching pairs of
+// remaining balls as bonds.
+void add_agglomerate(Specimen& s, const Vec3& centre, double R, int removed, Index id, Rng& rng);
 
 // Builds the specimen (MODEL (36)) from one generator seeded with seed. Draw order:
 //   1. pack_exo_spheres: N diameters, then 3 N starting coordinates;
