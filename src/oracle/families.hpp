@@ -11,5 +11,7 @@ namespace crumble::oracle {
 std::vector<Case> impact_cases();
 // Two balls joined by a parallel bond, driven to failure in one mode each (bond_cases.cpp).
 std::vector<Case> bond_cases();
+// One agglomerate crushed between two platens (crush_cases.cpp).
+std::vector<Case> crush_cases();
 
 }  // namespace crumble::oracle

@@ -1,8 +1,8 @@
 #!/bin/sh
 # crumble oracle: the cases export as crumble scenes and as LAMMPS decks (where LAMMPS can
 # express them, else the export says why), each run is judged PASS against its expected
-# values, spoilt results are judged FAIL (exit 1: a force 1% high, a bond 2% weaker), and
-# unknown cases and peers are refused.
+# values, spoilt results are judged FAIL (exit 1: a force 1% high, a bond 2% weaker, platen
+# forces 10% high), and unknown cases and peers are refused.
 # The LAMMPS part runs Debian's lmp (tools/install-deps.sh installs it).
 # Usage: test_oracle.sh CRUMBLE WORKDIR
 set -u
@@ -44,6 +44,25 @@ for c in $(sed -n '2,$s/^\(bond_[a-z]*\) .*/\1/p' "$work/list"); do
   [ "$code" = 1 ] || fail "$c: a 2% weaker bond judged with exit $code: $(cat "$d/judge.log")"
   [ "$(grep -c '_at_failure .*FAIL' "$d/judge.log")" = 3 ] || fail "$c: a 2% weaker bond not failed thrice: $(cat "$d/judge.log")"
 done
+
+# The crushed agglomerate: platen forces 10% high fail the peak force, one bond more broken
+# fails the count; both bond strengths 2% lower move the closure at the peak out of its band.
+c=crush_agglomerate
+mkdir -p "$work/spoilt/$c/out"
+awk -F, 'BEGIN { OFS = "," } NR == 1 { for (k = 1; k <= NF; ++k) if ($k == "bonds_intact") col = k; print; next }
+         { $col = $col - 1; print }' "$work/crumble/$c/out/history.csv" > "$work/spoilt/$c/out/history.csv"
+awk -F, 'BEGIN { OFS = "," } NR == 1 { for (k = 1; k <= NF; ++k) if ($k ~ /_Fn$/) col[k] = 1; print; next }
+         { for (k in col) $k = $k * 1.1; print }' "$work/crumble/$c/out/walls.csv" > "$work/spoilt/$c/out/walls.csv"
+"$crumble" oracle judge "$c" "$work/spoilt/$c" > "$work/spoilt/$c/judge.log"; code=$?
+[ "$code" = 1 ] && grep -q "^peak_force .*FAIL" "$work/spoilt/$c/judge.log" &&
+  grep -q "^bonds_broken_at_390um .*FAIL" "$work/spoilt/$c/judge.log" ||
+  fail "$c: forces 10% high, a bond more broken judged with exit $code: $(cat "$work/spoilt/$c/judge.log")"
+d="$work/spoilt/${c}_weak"; mkdir -p "$d"
+(cd "$d" && "$crumble" run "$work/crumble/$c/scene.toml" --out out --set bond_material.pb.normal_strength=0.98e8 \
+   --set bond_material.pb.shear_strength=0.98e8 > run.log 2>&1) || fail "$c weak: crumble run failed"
+"$crumble" oracle judge "$c" "$d" > "$d/judge.log"; code=$?
+[ "$code" = 1 ] && grep -q "^closure_at_peak .*FAIL" "$d/judge.log" ||
+  fail "$c: a 2% weaker bond judged with exit $code: $(cat "$d/judge.log")"
 
 # Refusals: an unknown case, a case LAMMPS cannot express, YADE.
 "$crumble" oracle judge no_such_case "$work" > "$work/out" 2>&1; code=$?
