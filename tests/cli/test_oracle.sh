@@ -64,7 +64,21 @@ d="$work/spoilt/${c}_weak"; mkdir -p "$d"
 [ "$code" = 1 ] && grep -q "^closure_at_peak .*FAIL" "$d/judge.log" ||
   fail "$c: a 2% weaker bond judged with exit $code: $(cat "$d/judge.log")"
 
-# Refusals: an unknown case, a case LAMMPS cannot express, YADE.
+# crumble's crush run written as another code's trace.csv (its layout, docs/ORACLE.md) passes too.
+d="$work/trace/$c"; mkdir -p "$d"
+paste -d, "$work/crumble/$c/out/walls.csv" "$work/crumble/$c/out/history.csv" | awk -F, '
+  NR == 1 { for (k = 1; k <= NF; ++k) col[$k] = k; print "time,closure,force,bonds_broken,fragments"; next }
+  { printf "%.17g,%.17g,%.17g,%d,%d\n", $col["time"], 0.02 * $col["time"], ($col["bottom_Fn"] + $col["top_Fn"]) / 2,
+           174 - $col["bonds_intact"], $col["fragments"] }' > "$d/trace.csv"
+"$crumble" oracle judge "$c" "$d" > "$d/judge.log"; code=$?
+[ "$code" = 0 ] && grep -q "^read: .*trace.csv" "$d/judge.log" || fail "$c from trace.csv judged $code: $(cat "$d/judge.log")"
+
+# Refusals: a trace.csv without a column the family reads, an unknown case, a case LAMMPS
+# cannot express, YADE.
+mkdir -p "$work/noload"
+printf 'time,drive,energy,broken\n0,0,0,0\n' > "$work/noload/trace.csv"
+"$crumble" oracle judge bond_shear "$work/noload" > "$work/out" 2>&1; code=$?
+[ "$code" = 2 ] && grep -q "trace.csv: no column 'load'" "$work/out" || fail "a trace without load: exit $code: $(cat "$work/out")"
 "$crumble" oracle judge no_such_case "$work" > "$work/out" 2>&1; code=$?
 [ "$code" = 2 ] && grep -q "no oracle case 'no_such_case'" "$work/out" || fail "unknown case: exit $code: $(cat "$work/out")"
 "$crumble" oracle export co3_al_oxide_e05 "$work/l" --for lammps > "$work/out" 2>&1; code=$?
