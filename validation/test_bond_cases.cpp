@@ -45,7 +45,7 @@ BondMaterialSpec paper_bond(bool breakable) {
 // spin w0, ball 1 at (2r, 0, 0) with velocity v1 and spin w1. dt = 1e-8 s. The scene of the
 // oracle's bond cases (src/oracle/bonded_pair.hpp).
 SceneSpec prescribed_pair(const Array3& v1, const Array3& w0, const Array3& w1) {
-  return read_scene_text(oracle::bonded_pair_scene("a held bonded pair", {v1, w0, w1}, 40000), "<prescribed_pair>");
+  return read_scene_text(oracle::bonded_pair_scene("# a held bonded pair\n", {v1, w0, w1}, 40000), "<prescribed_pair>");
 }
 
 // Steps until the first break (or max_steps); returns the number of steps taken.

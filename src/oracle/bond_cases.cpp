@@ -3,7 +3,6 @@
 // counter-rotation, a twist, the spin of one ball about its own centre) to failure. Expected
 // values in closed form from the bond's section and stiffness; docs/ORACLE.md has the table.
 #include <cmath>
-#include <fstream>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -103,10 +102,7 @@ std::string tension_deck(const Case& c, const Drive& d) {
   const PaperMaterials& m = kPaper;
   const double r0 = 2.0 * kPairRadius;
   std::ostringstream s;
-  s << "# " << c.summary << "\n"
-    << "# Exported by `crumble oracle export " << c.name << " DIR --for lammps`; run `lmp -in in.lammps` in this\n"
-    << "# folder (it writes trace.csv), then `crumble oracle judge " << c.name << " .`.\n"
-    << "units si\natom_style hybrid sphere bond\natom_modify map array\nboundary f f f\ncomm_modify vel yes\n"
+  s << deck_comment(c.name, c.summary) << "units si\natom_style hybrid sphere bond\natom_modify map array\nboundary f f f\ncomm_modify vel yes\n"
     << "region box block -0.01 0.01 -0.01 0.01 -0.01 0.01 units box\n"
     << "create_box 1 box bond/types 1 extra/bond/per/atom 1 extra/special/per/atom 1\n"
     << "create_atoms 1 single 0 0 0 units box\ncreate_atoms 1 single " << exact_text(r0) << " 0 0 units box\n"
@@ -173,18 +169,10 @@ Observed observe_bond(const Case& c, const std::string& dir) {
   double rate = NAN;
   for (const Drive& d : drives())
     if (c.name == d.name) rate = d.rate;
-  Observed o;
-  Failure f;
-  if (std::ifstream(dir + "/trace.csv")) {
-    o.source = dir + "/trace.csv";
-    f = from_trace(o.source);
-  } else {
-    o.source = dir + "/out/history.csv, " + dir + "/out/breaks.csv";
-    f = from_run(dir + "/out", rate);
-  }
-  const double values[] = {f.drive, f.load, f.energy, f.failures};
-  for (std::size_t k = 0; k < c.quantities.size(); ++k) o.values.push_back({c.quantities[k].name, values[k]});
-  return o;
+  const std::string trace = trace_in(dir);
+  const Failure f = trace.empty() ? from_run(dir + "/out", rate) : from_trace(trace);
+  return in_quantity_order(c, {f.drive, f.load, f.energy, f.failures},
+                           trace.empty() ? dir + "/out/history.csv, " + dir + "/out/breaks.csv" : trace);
 }
 
 }  // namespace
@@ -209,10 +197,7 @@ std::vector<Case> bond_cases() {
     else c.lammps_cannot = kNoMomentBond;
     c.yade_cannot = "no YADE scripts for bonded cases";
     c.observer = observe_bond;
-    c.scene = bonded_pair_scene(std::string(d.summary) + "\nExported by `crumble oracle export " + d.name +
-                                    "`; run `crumble run scene.toml --out out` in this\nfolder, then `crumble oracle judge " +
-                                    d.name + " .` (the expected values: expected.json).",
-                                d.motion, kSteps);
+    c.scene = bonded_pair_scene(scene_comment(c.name, c.summary), d.motion, kSteps);
     v.push_back(std::move(c));
   }
   return v;

@@ -15,9 +15,7 @@ std::string vec_text(const std::array<double, 3>& v) {
 
 std::string bonded_pair_scene(const std::string& comment, const PairDrive& d, std::int64_t steps) {
   std::ostringstream s;
-  std::istringstream lines(comment);
-  for (std::string line; std::getline(lines, line);) s << "# " << line << "\n";
-  s << "[run]\ndt = " << exact_text(kPairDt) << "\nlocal_damping = 0.0\n\n"
+  s << comment << "[run]\ndt = " << exact_text(kPairDt) << "\nlocal_damping = 0.0\n\n"
     << paper_material_tables() << "\n"
     << "[[ball]]\nmaterial = \"ball\"\nposition = [0, 0, 0]\nradius = " << exact_text(kPairRadius)
     << "\nangular_velocity = " << vec_text(d.w0) << "\nfixed = true\n\n"

@@ -18,7 +18,7 @@ struct PairDrive {
   std::array<double, 3> w0{}, w1{};  // rad/s, the balls' spins
 };
 
-// The scene text: `comment` (lines without the leading "# ") first, then [run] with kPairDt
+// The scene text: `comment` (whole "# " lines) first, then [run] with kPairDt
 // and no damping, the paper's materials, the two held balls, the bond, one free stage of
 // `steps` steps and a history row every step.
 std::string bonded_pair_scene(const std::string& comment, const PairDrive& d, std::int64_t steps);

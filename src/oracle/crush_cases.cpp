@@ -5,7 +5,6 @@
 // spread measured over perturbed runs (docs/ORACLE.md, validation/oracle_spread.py).
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 
@@ -54,10 +53,7 @@ std::string crush_scene(const std::string& name, const std::string& summary) {
   const Agglomerate a = agglomerate();
   const PaperMaterials& m = kPaper;
   std::ostringstream s;
-  s << "# " << summary << "\n"
-    << "# Exported by `crumble oracle export " << name << "`; run `crumble run scene.toml --out out` in this\n"
-    << "# folder, then `crumble oracle judge " << name << " .` (the expected values: expected.json).\n"
-    << "[run]\ndt = " << exact_text(kDt) << "\nlocal_damping = 0.7\n\n" << paper_material_tables() << "\n";
+  s << scene_comment(name, summary) << "[run]\ndt = " << exact_text(kDt) << "\nlocal_damping = 0.7\n\n" << paper_material_tables() << "\n";
   for (std::size_t k = 0; k < a.balls.x.size(); ++k)
     s << "[[ball]]\nmaterial = \"ball\"\nposition = " << vec_text(a.balls.x[k]) << "\nradius = " << exact_text(a.balls.r[k])
       << "\n\n";
@@ -115,15 +111,8 @@ Crush from_run(const std::string& out) {
 }
 
 Observed observe_crush(const Case& c, const std::string& dir) {
-  Observed o;
-  Crush r;
-  if (std::ifstream(dir + "/trace.csv")) {
-    o.source = dir + "/trace.csv";
-    r = from_trace(o.source);
-  } else {
-    o.source = dir + "/out/walls.csv, " + dir + "/out/history.csv";
-    r = from_run(dir + "/out");
-  }
+  const std::string trace = trace_in(dir);
+  const Crush r = trace.empty() ? from_run(dir + "/out") : from_trace(trace);
   const std::size_t peak = std::size_t(std::max_element(r.force.begin(), r.force.end()) - r.force.begin());
   // A column at the first row within a row's spacing (kRowClosure) of the closure or past it.
   auto at = [&](const std::vector<double>& column, double closure) {
@@ -131,9 +120,8 @@ Observed observe_crush(const Case& c, const std::string& dir) {
       if (r.closure[k] >= closure - kRowClosure) return column[k];
     return double(NAN);
   };
-  const double values[] = {r.force[peak], r.closure[peak], at(r.broken, kBrokenClosure), at(r.fragments, kEndClosure)};
-  for (std::size_t k = 0; k < c.quantities.size(); ++k) o.values.push_back({c.quantities[k].name, values[k]});
-  return o;
+  return in_quantity_order(c, {r.force[peak], r.closure[peak], at(r.broken, kBrokenClosure), at(r.fragments, kEndClosure)},
+                           trace.empty() ? dir + "/out/walls.csv, " + dir + "/out/history.csv" : trace);
 }
 
 }  // namespace

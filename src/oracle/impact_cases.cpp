@@ -3,7 +3,6 @@
 // LAMMPS decks, judged on the force trace and the rebound (docs/ORACLE.md).
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -27,10 +26,7 @@ std::string num(double x) { return exact_text(x); }
 
 std::string crumble_scene(const Case& c, const Impact& p) {
   std::ostringstream s;
-  s << "# " << c.summary << "\n"
-    << "# Exported by `crumble oracle export " << c.name << "`; run `crumble run scene.toml --out out` in this\n"
-    << "# folder, then `crumble oracle judge " << c.name << " .` (the expected values: expected.json).\n"
-    << "[run]\ndt = " << num(p.dt) << "\nlocal_damping = 0.0\n\n"
+  s << scene_comment(c.name, c.summary) << "[run]\ndt = " << num(p.dt) << "\nlocal_damping = 0.0\n\n"
     << "[[material]]\nname = \"sphere\"\ndensity = " << num(p.rho) << "\ncontact = \"hertz_mindlin\"\n"
     << "young_modulus = " << num(p.E) << "\npoisson_ratio = " << num(p.nu) << "\nfriction = " << num(p.mu) << "\n";
   // The rebound case as Tsuji's relation is derived (the dashpot may pull); the oblique ones
@@ -51,10 +47,7 @@ std::string lammps_deck(const Case& c, const Impact& p) {
   const double Kn = 4.0 / 3.0 * p.E / (1.0 - p.nu * p.nu);
   const double Kt = 8.0 * (p.E / (2.0 * (1.0 + p.nu))) / (2.0 - p.nu);
   std::ostringstream s;
-  s << "# " << c.summary << "\n"
-    << "# Exported by `crumble oracle export " << c.name << " DIR --for lammps`; run `lmp -in in.lammps` in this\n"
-    << "# folder (it writes trace.csv), then `crumble oracle judge " << c.name << " .`.\n"
-    << "units si\natom_style sphere\natom_modify map array\nboundary f f f\nnewton off\ncomm_modify vel yes\n"
+  s << deck_comment(c.name, c.summary) << "units si\natom_style sphere\natom_modify map array\nboundary f f f\nnewton off\ncomm_modify vel yes\n"
     << "region box block -1 1 -1 1 -0.5 1 units box\ncreate_box 1 box\n"
     << "create_atoms 1 single 0 0 " << num(p.R) << " units box\n"
     << "set atom 1 diameter " << num(2.0 * p.R) << " density " << num(p.rho) << "\n"
@@ -77,13 +70,12 @@ Observed observe_impact(const Case& c, const std::string& dir) {
   std::vector<double> t, F;
   double vn = NAN, vt = NAN, w = NAN;
   Observed o;
-  std::ifstream probe(dir + "/trace.csv");
-  if (probe) {
-    const Table tr = read_table(dir + "/trace.csv");
+  if (const std::string trace = trace_in(dir); !trace.empty()) {
+    const Table tr = read_table(trace);
     const std::size_t ct = tr.col("time"), cf = tr.col("force"), cn = tr.col("vn"), cv = tr.col("vt"), cw = tr.col("spin");
     for (const auto& r : tr.rows) { t.push_back(r[ct]); F.push_back(r[cf]); }
     vn = tr.rows.back()[cn]; vt = tr.rows.back()[cv]; w = tr.rows.back()[cw];
-    o.source = dir + "/trace.csv";
+    o.source = trace;
   } else {
     const Table walls = read_table(dir + "/out/walls.csv");
     const Table fin = read_table(dir + "/out/final.csv");

@@ -1,6 +1,7 @@
 #include "oracle/oracle.hpp"
 
 #include <cmath>
+#include <fstream>
 #include <sstream>
 #include <stdexcept>
 
@@ -45,6 +46,30 @@ std::string expected_json(const Case& c) {
 }
 
 Observed observe(const Case& c, const std::string& dir) { return c.observer(c, dir); }
+
+std::string scene_comment(const std::string& name, const std::string& summary) {
+  return "# " + summary + "\n# Exported by `crumble oracle export " + name +
+         "`; run `crumble run scene.toml --out out` in this\n# folder, then `crumble oracle judge " + name +
+         " .` (the expected values: expected.json).\n";
+}
+
+std::string deck_comment(const std::string& name, const std::string& summary) {
+  return "# " + summary + "\n# Exported by `crumble oracle export " + name +
+         " DIR --for lammps`; run `lmp -in in.lammps` in this\n# folder (it writes trace.csv), then `crumble oracle "
+         "judge " + name + " .`.\n";
+}
+
+std::string trace_in(const std::string& dir) {
+  const std::string path = dir + "/trace.csv";
+  return std::ifstream(path) ? path : std::string();
+}
+
+Observed in_quantity_order(const Case& c, const std::vector<double>& values, std::string source) {
+  Observed o;
+  o.source = std::move(source);
+  for (std::size_t k = 0; k < c.quantities.size(); ++k) o.values.push_back({c.quantities[k].name, values.at(k)});
+  return o;
+}
 
 int judge(const Case& c, const Observed& o, std::FILE* out) {
   int failed = 0;

@@ -71,4 +71,13 @@ Observed observe(const Case& c, const std::string& dir);
 // returns the number of failures.
 int judge(const Case& c, const Observed& o, std::FILE* out);
 
+// For the families. The comment lines that open an exported crumble scene and LAMMPS deck:
+// the case's summary, and how to run and judge it.
+std::string scene_comment(const std::string& name, const std::string& summary);
+std::string deck_comment(const std::string& name, const std::string& summary);
+// DIR/trace.csv when the other code wrote one there, else empty (crumble's run folder is read).
+std::string trace_in(const std::string& dir);
+// The values in the order of c.quantities, named by them, read from `source`.
+Observed in_quantity_order(const Case& c, const std::vector<double>& values, std::string source);
+
 }  // namespace crumble::oracle
