@@ -39,6 +39,10 @@ if(CRUMBLE_TESTS)
            $<TARGET_FILE:crumble> ${CMAKE_BINARY_DIR}/cli-test)
   add_test(NAME oracle COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/test_oracle.sh $<TARGET_FILE:crumble>
            ${CMAKE_BINARY_DIR}/oracle-test)
+  # The spread behind the crush case's bands, one perturbed run and the two speeds: each within
+  # the bands, and the perturbation moves the result (validation/oracle_spread.py).
+  add_test(NAME oracle_spread COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/validation/oracle_spread.py
+           $<TARGET_FILE:crumble> ${CMAKE_BINARY_DIR}/oracle-spread-test --runs 1)
 endif()
 
 if(CRUMBLE_TESTS)

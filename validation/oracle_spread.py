@@ -5,7 +5,9 @@ Exports crush_agglomerate, runs it as exported (the reference), then RUNS copies
 positions are each moved by up to SIZE (1e-9) of the ball's radius along every axis (seeded,
 one seed per copy: the chaotic floor), then the platens at 0.9 and 1.1 times their speed over the same
 closure (the rate sensitivity), and prints every run's judged quantities and, per quantity,
-the largest deviation from the reference of each group.
+the largest deviation from the reference of each group. Exits 1 when a run falls outside the
+case's bands (they no longer cover the spread: measure again and widen them) or when the
+perturbed runs all match the reference exactly (the perturbation did not take).
 
 Usage: oracle_spread.py CRUMBLE WORKDIR [--runs N] [--size SIZE]   (16 runs, 1e-9 by default)
 """
@@ -21,7 +23,8 @@ LINE = re.compile(r"^(\S+)\s+expected \S+\s+observed (\S+)")
 
 
 def run(crumble, folder, sets=()):
-    """Runs folder/scene.toml into folder/out and returns the judged values by name."""
+    """Runs folder/scene.toml into folder/out; returns the judged values by name and whether
+    every one is within its band."""
     args = [crumble, "run", "scene.toml", "--out", "out"]
     for s in sets:
         args += ["--set", s]
@@ -36,7 +39,7 @@ def run(crumble, folder, sets=()):
         m = LINE.match(line)
         if m:
             values[m.group(1)] = float(m.group(2))
-    return values
+    return values, judged.returncode == 0
 
 
 def perturbed(scene, seed, size):
@@ -65,7 +68,8 @@ def main():
     subprocess.run([a.crumble, "oracle", "export", CASE, str(work)], check=True, capture_output=True)
     ref_dir = work / CASE
     scene = (ref_dir / "scene.toml").read_text()
-    ref = run(a.crumble, ref_dir)
+    ref, _ = run(a.crumble, ref_dir)
+    outside = []
     names = list(ref)
     print("run            " + " ".join(f"{n:>22}" for n in names))
     print("reference      " + " ".join(f"{ref[n]:>22.6g}" for n in names))
@@ -74,7 +78,8 @@ def main():
         d = work / f"perturbed_{seed}"
         d.mkdir(parents=True, exist_ok=True)
         (d / "scene.toml").write_text(perturbed(scene, seed, a.size))
-        v = run(a.crumble, d)
+        v, ok = run(a.crumble, d)
+        outside += [] if ok else [d.name]
         groups["perturbed"].append(v)
         print(f"perturbed {seed:<4} " + " ".join(f"{v[n]:>22.6g}" for n in names))
     speed = float(re.search(r'name = "top"\n(?:.*\n)*?velocity = \[0, 0, (\S+)\]', scene).group(1))
@@ -83,8 +88,9 @@ def main():
         d = work / f"speed_{f}"
         d.mkdir(parents=True, exist_ok=True)
         (d / "scene.toml").write_text(scene)
-        v = run(a.crumble, d, [f"wall.top.velocity=[0, 0, {speed * f!r}]", f"wall.bottom.velocity=[0, 0, {-speed * f!r}]",
+        v, ok = run(a.crumble, d, [f"wall.top.velocity=[0, 0, {speed * f!r}]", f"wall.bottom.velocity=[0, 0, {-speed * f!r}]",
                                f"stage.crush.steps={round(steps / f)}"])
+        outside += [] if ok else [d.name]
         groups["speed"].append(v)
         print(f"speed x{f:<5} " + " ".join(f"{v[n]:>22.6g}" for n in names))
     for g, runs in groups.items():
@@ -92,6 +98,12 @@ def main():
         print(f"{g + ' max|dev|':<15}" + " ".join(f"{x:>22.6g}" for x in dev))
         print(f"{g + ' rel.':<15}" + " ".join(f"{x / abs(ref[n]) if ref[n] else float('nan'):>22.3g}"
                                             for x, n in zip(dev, names)))
+    if outside:
+        sys.exit(f"error: outside the case's bands: {', '.join(outside)}; the bands no longer cover the spread: "
+                 "measure again with more runs and widen them (src/oracle/crush_cases.cpp, docs/ORACLE.md)")
+    if all(v == ref for v in groups["perturbed"]):
+        sys.exit("error: every perturbed run matches the reference exactly: the perturbation did not take")
+    print("every run within the case's bands")
 
 
 if __name__ == "__main__":
