@@ -427,9 +427,9 @@ int cmd_analyze(const std::string& path, double density) {
 // crumble oracle list | export CASE|all DIR [--for crumble|lammps|yade] | judge CASE DIR
 // (docs/ORACLE.md).
 int cmd_oracle_list() {
-  std::printf("%-26s %-8s %-8s %s\n", "case", "lammps", "yade", "what");
+  std::printf("%-26s %-8s %-8s %-8s %s\n", "case", "family", "lammps", "yade", "what");
   for (const oracle::Case& c : oracle::cases())
-    std::printf("%-26s %-8s %-8s %s\n", c.name.c_str(), c.lammps_cannot.empty() ? "yes" : "no",
+    std::printf("%-26s %-8s %-8s %-8s %s\n", c.name.c_str(), c.family.c_str(), c.lammps_cannot.empty() ? "yes" : "no",
                 c.yade_cannot.empty() ? "yes" : "no", c.summary.c_str());
   return 0;
 }
@@ -447,21 +447,17 @@ int cmd_oracle_export(const std::string& name, const std::string& dir, const std
   int skipped = 0;
   for (const oracle::Case* c : chosen) {
     const std::string folder = dir + "/" + c->name;
-    if (peer == "lammps" && !c->lammps_cannot.empty()) {
-      std::printf("%-26s not exported for LAMMPS: %s\n", c->name.c_str(), c->lammps_cannot.c_str());
-      ++skipped;
-      continue;
-    }
-    if (peer == "yade" && !c->yade_cannot.empty()) {
-      std::printf("%-26s not exported for YADE: %s\n", c->name.c_str(), c->yade_cannot.c_str());
+    const std::string& cannot = peer == "lammps" ? c->lammps_cannot : peer == "yade" ? c->yade_cannot : std::string();
+    if (!cannot.empty()) {
+      std::printf("%-26s not exported for %s: %s\n", c->name.c_str(), peer == "lammps" ? "LAMMPS" : "YADE",
+                  cannot.c_str());
       ++skipped;
       continue;
     }
     std::filesystem::create_directories(folder);
     write_text(folder, "expected.json", oracle::expected_json(*c));
     const char* file = peer == "lammps" ? "in.lammps" : peer == "yade" ? "case.py" : "scene.toml";
-    write_text(folder, file,
-               peer == "lammps" ? oracle::lammps_deck(*c) : peer == "yade" ? oracle::yade_script(*c) : oracle::crumble_scene(*c));
+    write_text(folder, file, peer == "lammps" ? c->lammps : peer == "yade" ? oracle::yade_script(*c) : c->scene);
     std::printf("%-26s %s/%s\n", c->name.c_str(), folder.c_str(), file);
   }
   // A single case that the peer cannot express is an error; `all` exports what it can.

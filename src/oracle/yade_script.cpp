@@ -39,27 +39,29 @@ const char* kMapping = R"py(#
 }  // namespace
 
 std::string yade_script(const Case& c) {
-  if (!c.yade_cannot.empty()) throw std::invalid_argument(c.name + ": YADE cannot run it: " + c.yade_cannot);
-  const double G = c.E / (2.0 * (1.0 + c.nu));
-  const double kno = 4.0 / 3.0 * c.E / (1.0 - c.nu * c.nu) * std::sqrt(c.R);
-  const double kso = 8.0 * G / (2.0 - c.nu) * std::sqrt(c.R);
-  const double beta = c.e < 1.0 ? std::sqrt(5.0 / 6.0) * damping_ratio(c.e) : 0.0;  // ratio of c to 2 sqrt(m k)
+  if (!c.yade_cannot.empty() || !c.impact)
+    throw std::invalid_argument(c.name + ": YADE cannot run it: " + c.yade_cannot);
+  const Impact& p = *c.impact;
+  const double G = p.E / (2.0 * (1.0 + p.nu));
+  const double kno = 4.0 / 3.0 * p.E / (1.0 - p.nu * p.nu) * std::sqrt(p.R);
+  const double kso = 8.0 * G / (2.0 - p.nu) * std::sqrt(p.R);
+  const double beta = p.e < 1.0 ? std::sqrt(5.0 / 6.0) * damping_ratio(p.e) : 0.0;  // ratio of c to 2 sqrt(m k)
   std::ostringstream s;
   s << "# " << c.summary << "\n"
     << "# Exported by `crumble oracle export " << c.name << " DIR --for yade`; run `yade -n -x case.py` in\n"
     << "# this folder (it writes trace.csv), then `crumble oracle judge " << c.name << " .`.\n"
     << kMapping
     << "import math\nimport sys\n\n"
-    << "E = " << num(c.E) << "  # Pa, the ball's Young's modulus (the plane is rigid)\n"
-    << "NU = " << num(c.nu) << "  # the ball's Poisson's ratio\n"
-    << "DENSITY = " << num(c.rho) << "  # kg/m^3\n"
-    << "R = " << num(c.R) << "  # m, the ball's radius\n"
-    << "VELOCITY = (" << num(c.vt) << ", 0.0, " << num(-c.vn) << ")  # m/s, incident\n"
-    << "FRICTION = " << num(c.mu) << "  # Coulomb's coefficient of ball and plane\n"
-    << "RESTITUTION = " << num(c.e) << "  # e (1: no dashpots)\n"
+    << "E = " << num(p.E) << "  # Pa, the ball's Young's modulus (the plane is rigid)\n"
+    << "NU = " << num(p.nu) << "  # the ball's Poisson's ratio\n"
+    << "DENSITY = " << num(p.rho) << "  # kg/m^3\n"
+    << "R = " << num(p.R) << "  # m, the ball's radius\n"
+    << "VELOCITY = (" << num(p.vt) << ", 0.0, " << num(-p.vn) << ")  # m/s, incident\n"
+    << "FRICTION = " << num(p.mu) << "  # Coulomb's coefficient of ball and plane\n"
+    << "RESTITUTION = " << num(p.e) << "  # e (1: no dashpots)\n"
     << "BETA = " << num(beta) << "  # sqrt(5/6) zeta(e), both dashpots\n"
-    << "DT = " << num(c.dt) << "  # s\n"
-    << "STEPS = " << c.steps << "\n"
+    << "DT = " << num(p.dt) << "  # s\n"
+    << "STEPS = " << p.steps << "\n"
     << "KNO = " << num(kno) << "  # N/m^(3/2), 4/3 E/(1 - nu^2) sqrt(R)\n"
     << "KSO = " << num(kso) << "  # N/m^(3/2), 8 G/(2 - nu) sqrt(R)\n\n"
     << R"py(material = O.materials.append(FrictMat(young=2.0 * math.sqrt(2.0) * E, poisson=NU, density=DENSITY,

@@ -1,7 +1,8 @@
 #!/bin/sh
 # crumble oracle: the cases export as crumble scenes, LAMMPS decks and YADE scripts (where the
 # peer can express them, else the export says why), each run is judged PASS against its expected
-# values, a spoilt result is judged FAIL (exit 1), and unknown cases are refused.
+# values, spoilt results are judged FAIL (exit 1: a force 1% high, a bond 2% weaker, platen
+# forces 10% high), and unknown cases and peers are refused.
 # The LAMMPS part runs Debian's lmp (tools/install-deps.sh installs it). The YADE scripts run
 # here without YADE, through tests/cli/yade_standin.py (tools/oracle-yade.sh runs them in YADE).
 # tools/oracle-yade.sh's refusals are checked too (no DIR; no yade on the PATH).
@@ -17,7 +18,7 @@ fail() { echo "FAIL: $*"; exit 1; }
 "$crumble" oracle list > "$work/list" || fail "oracle list failed"
 grep -q "^co2_al_alloy .*yes" "$work/list" || fail "oracle list: no co2_al_alloy for LAMMPS: $(cat "$work/list")"
 grep -q "^co3_al_oxide_e05 .*no" "$work/list" || fail "oracle list: co3_al_oxide_e05 should say LAMMPS cannot"
-yade_cases=$(awk 'NR > 1 && $3 == "yes" { print $1 }' "$work/list")
+yade_cases=$(awk 'NR > 1 && $4 == "yes" { print $1 }' "$work/list")
 [ "$(echo $yade_cases | wc -w)" = 7 ] || fail "oracle list: YADE should run 7 cases: $(cat "$work/list")"
 
 # crumble's own runs of every case pass.
@@ -78,12 +79,58 @@ PATH="$work/no-yade" /bin/sh "$tool" "$work/t" --crumble "$crumble" > "$work/out
 [ "$code" = 2 ] && grep -q "yade is not installed; on Debian 12: apt-get install -y --no-install-recommends yade" "$work/out" ||
   fail "oracle-yade.sh without yade: exit $code: $(cat "$work/out")"
 
-# Refusals: an unknown case, a case LAMMPS cannot express.
+
+# Each bond case with both strengths 2% lower fails on every quantity the strength sets.
+for c in $(sed -n '2,$s/^\(bond_[a-z]*\) .*/\1/p' "$work/list"); do
+  d="$work/spoilt/$c"; mkdir -p "$d"
+  (cd "$d" && "$crumble" run "$work/crumble/$c/scene.toml" --out out --set bond_material.pb.normal_strength=0.98e8 \
+     --set bond_material.pb.shear_strength=0.98e8 > run.log 2>&1) || fail "$c spoilt: crumble run failed"
+  "$crumble" oracle judge "$c" "$d" > "$d/judge.log"; code=$?
+  [ "$code" = 1 ] || fail "$c: a 2% weaker bond judged with exit $code: $(cat "$d/judge.log")"
+  [ "$(grep -c '_at_failure .*FAIL' "$d/judge.log")" = 3 ] || fail "$c: a 2% weaker bond not failed thrice: $(cat "$d/judge.log")"
+done
+
+# The crushed agglomerate: platen forces 10% high fail the peak force, one bond more broken
+# fails the count; both bond strengths 2% lower move the closure at the peak out of its band.
+c=crush_agglomerate
+mkdir -p "$work/spoilt/$c/out"
+awk -F, 'BEGIN { OFS = "," } NR == 1 { for (k = 1; k <= NF; ++k) if ($k == "bonds_intact") col = k; print; next }
+         { $col = $col - 1; print }' "$work/crumble/$c/out/history.csv" > "$work/spoilt/$c/out/history.csv"
+awk -F, 'BEGIN { OFS = "," } NR == 1 { for (k = 1; k <= NF; ++k) if ($k ~ /_Fn$/) col[k] = 1; print; next }
+         { for (k in col) $k = $k * 1.1; print }' "$work/crumble/$c/out/walls.csv" > "$work/spoilt/$c/out/walls.csv"
+"$crumble" oracle judge "$c" "$work/spoilt/$c" > "$work/spoilt/$c/judge.log"; code=$?
+[ "$code" = 1 ] && grep -q "^peak_force .*FAIL" "$work/spoilt/$c/judge.log" &&
+  grep -q "^bonds_broken_at_390um .*FAIL" "$work/spoilt/$c/judge.log" ||
+  fail "$c: forces 10% high, a bond more broken judged with exit $code: $(cat "$work/spoilt/$c/judge.log")"
+d="$work/spoilt/${c}_weak"; mkdir -p "$d"
+(cd "$d" && "$crumble" run "$work/crumble/$c/scene.toml" --out out --set bond_material.pb.normal_strength=0.98e8 \
+   --set bond_material.pb.shear_strength=0.98e8 > run.log 2>&1) || fail "$c weak: crumble run failed"
+"$crumble" oracle judge "$c" "$d" > "$d/judge.log"; code=$?
+[ "$code" = 1 ] && grep -q "^closure_at_peak .*FAIL" "$d/judge.log" ||
+  fail "$c: a 2% weaker bond judged with exit $code: $(cat "$d/judge.log")"
+
+# crumble's crush run written as another code's trace.csv (its layout, docs/ORACLE.md) passes too.
+d="$work/trace/$c"; mkdir -p "$d"
+paste -d, "$work/crumble/$c/out/walls.csv" "$work/crumble/$c/out/history.csv" | awk -F, '
+  NR == 1 { for (k = 1; k <= NF; ++k) col[$k] = k; print "time,closure,force,bonds_broken,fragments"; next }
+  { printf "%.17g,%.17g,%.17g,%d,%d\n", $col["time"], 0.02 * $col["time"], ($col["bottom_Fn"] + $col["top_Fn"]) / 2,
+           174 - $col["bonds_intact"], $col["fragments"] }' > "$d/trace.csv"
+"$crumble" oracle judge "$c" "$d" > "$d/judge.log"; code=$?
+[ "$code" = 0 ] && grep -q "^read: .*trace.csv" "$d/judge.log" || fail "$c from trace.csv judged $code: $(cat "$d/judge.log")"
+
+# Refusals: a trace.csv without a column the family reads, an unknown case, a case LAMMPS
+# cannot express, YADE.
+mkdir -p "$work/noload"
+printf 'time,drive,energy,broken\n0,0,0,0\n' > "$work/noload/trace.csv"
+"$crumble" oracle judge bond_shear "$work/noload" > "$work/out" 2>&1; code=$?
+[ "$code" = 2 ] && grep -q "trace.csv: no column 'load'" "$work/out" || fail "a trace without load: exit $code: $(cat "$work/out")"
 "$crumble" oracle judge no_such_case "$work" > "$work/out" 2>&1; code=$?
 [ "$code" = 2 ] && grep -q "no oracle case 'no_such_case'" "$work/out" || fail "unknown case: exit $code: $(cat "$work/out")"
 "$crumble" oracle export co3_al_oxide_e05 "$work/l" --for lammps > "$work/out" 2>&1; code=$?
 [ "$code" = 2 ] && grep -q "not exported for LAMMPS" "$work/out" && [ ! -e "$work/l/co3_al_oxide_e05/in.lammps" ] ||
   fail "a case LAMMPS cannot express: exit $code: $(cat "$work/out")"
+"$crumble" oracle export bond_twist "$work/y" --for yade > "$work/out" 2>&1; code=$?
+[ "$code" = 2 ] && grep -q "no YADE scripts for bonded cases" "$work/out" || fail "bond --for yade: exit $code: $(cat "$work/out")"
 
 # LAMMPS: every case it can express, run with Debian's lmp and judged.
 command -v lmp > /dev/null || fail "lmp (Debian's lammps) is not installed: run tools/install-deps.sh"
@@ -96,5 +143,5 @@ for d in "$work"/lammps/*/; do
   [ "$code" = 0 ] || fail "$c: LAMMPS judged $code: $(cat "$d/judge.log")"
   n=$((n + 1))
 done
-[ "$n" -ge 6 ] || fail "only $n cases ran in LAMMPS"
+[ "$n" -ge 7 ] || fail "only $n cases ran in LAMMPS"
 echo "ok: $(echo $cases | wc -w) cases judged for crumble, $n for LAMMPS, $(echo $yade_cases | wc -w) YADE scripts checked"
