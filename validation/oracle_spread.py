@@ -68,8 +68,8 @@ def main():
     subprocess.run([a.crumble, "oracle", "export", CASE, str(work)], check=True, capture_output=True)
     ref_dir = work / CASE
     scene = (ref_dir / "scene.toml").read_text()
-    ref, _ = run(a.crumble, ref_dir)
-    outside = []
+    ref, ok = run(a.crumble, ref_dir)
+    outside = [] if ok else ["reference"]
     names = list(ref)
     print("run            " + " ".join(f"{n:>22}" for n in names))
     print("reference      " + " ".join(f"{ref[n]:>22.6g}" for n in names))

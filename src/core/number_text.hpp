@@ -13,6 +13,11 @@ inline std::string exact_text(double x) {
   return std::string(buf, std::to_chars(buf, buf + sizeof buf, x).ptr);
 }
 
+// A 3-vector in TOML's array form, each component exact: "[x, y, z]".
+inline std::string exact_vector_text(double x, double y, double z) {
+  return "[" + exact_text(x) + ", " + exact_text(y) + ", " + exact_text(z) + "]";
+}
+
 inline std::string short_text(double x, int digits = 4) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.*g", digits, x);

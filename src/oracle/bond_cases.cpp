@@ -15,6 +15,10 @@
 
 namespace crumble::oracle {
 
+const char* const kNoYadeBond =
+    "YADE's cohesive laws (CohFrictMat, JCFpm) are not mapped onto the parallel bond of MODEL section 3 (stiffness "
+    "per unit area, rim stresses, mid-step increments), so no YADE script is written; export it --for crumble";
+
 namespace {
 
 // The bond of the pair (MODEL (22)): Rb = lambda r.
@@ -195,7 +199,7 @@ std::vector<Case> bond_cases() {
                 "holds, 1 from the step it breaks), one row per step";
     if (c.name == "bond_tension") c.lammps = tension_deck(c, d);
     else c.lammps_cannot = kNoMomentBond;
-    c.yade_cannot = "no YADE scripts for bonded cases";
+    c.yade_cannot = kNoYadeBond;
     c.observer = observe_bond;
     c.scene = bonded_pair_scene(scene_comment(c.name, c.summary), d.motion, kSteps);
     v.push_back(std::move(c));

@@ -8,9 +8,7 @@
 namespace crumble::oracle {
 
 namespace {
-std::string vec_text(const std::array<double, 3>& v) {
-  return "[" + exact_text(v[0]) + ", " + exact_text(v[1]) + ", " + exact_text(v[2]) + "]";
-}
+std::string vec_text(const std::array<double, 3>& v) { return exact_vector_text(v[0], v[1], v[2]); }
 }  // namespace
 
 std::string bonded_pair_scene(const std::string& comment, const PairDrive& d, std::int64_t steps) {

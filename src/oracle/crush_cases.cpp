@@ -28,9 +28,7 @@ constexpr double kBrokenClosure = 0.39e-3; // m, where the bonds broken are coun
 constexpr std::int64_t kEvery = 50;        // steps between rows: 7.5e-8 m of closure
 constexpr double kRowClosure = 1.0e-7;     // m, the spacing of rows the judge asks of a trace
 
-std::string vec_text(const Vec3& v) {
-  return "[" + exact_text(v.x()) + ", " + exact_text(v.y()) + ", " + exact_text(v.z()) + "]";
-}
+std::string vec_text(const Vec3& v) { return exact_vector_text(v.x(), v.y(), v.z()); }
 
 // The agglomerate about the origin, and the heights (m) of its lowest and highest ball
 // surfaces, where the platens start.
@@ -154,7 +152,7 @@ std::vector<Case> crush_cases() {
               "the mean of the two platens' normal forces on it), bonds_broken (the bonds broken so far), fragments "
               "(groups of balls joined by intact bonds, a lone ball one), a row at least every 1e-7 m of closure to 4e-4 m";
   c.lammps_cannot = "Debian 12's LAMMPS has no parallel bond (no BPM package) and no Cundall local damping";
-  c.yade_cannot = "no YADE scripts for bonded cases";
+  c.yade_cannot = kNoYadeBond;
   c.observer = observe_crush;
   c.scene = crush_scene(c.name, c.summary);
   return {c};

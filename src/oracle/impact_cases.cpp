@@ -1,6 +1,6 @@
 // The impact family: Chung and Ooi's sphere-on-plane benchmarks ("Benchmark tests for verifying
-// discrete element modelling codes at particle impact level"), as crumble scenes and Debian
-// LAMMPS decks, judged on the force trace and the rebound (docs/ORACLE.md).
+// discrete element modelling codes at particle impact level"), as crumble scenes, Debian
+// LAMMPS decks and YADE scripts (yade_script.cpp), judged on the force trace and the rebound (docs/ORACLE.md).
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -17,7 +17,7 @@ namespace crumble::oracle {
 
 namespace {
 
-// Debian 12's LAMMPS (2022) has gran/hertz/history, whose dashpot grows as sqrt(overlap); the
+// Debian 12's LAMMPS (29 Sep 2021) has gran/hertz/history, whose dashpot grows as sqrt(overlap); the
 // Tsuji form of MODEL (62) grows as overlap^(1/4), and that LAMMPS has no option for it.
 const char* kNoTsujiDamping =
     "its dashpot (gran/hertz/history: c ~ sqrt(overlap)) is not the Tsuji form these cases use "

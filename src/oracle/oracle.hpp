@@ -1,7 +1,7 @@
 // crumble as a test oracle for other DEM codes: cases with their expected quantities and
 // tolerances, exported as a crumble scene (and a LAMMPS input deck or a YADE script where those
 // codes can express the case), and a judge that reads what the other code wrote (docs/ORACLE.md has the layouts).
-// The cases come in families (impact_cases.hpp, bond_cases.hpp, crush_cases.hpp); a case holds
+// The cases come in families (families.hpp: impact_cases.cpp, bond_cases.cpp, crush_cases.cpp); a case holds
 // what every family shares, and its family's observer reads a run of it.
 #pragma once
 #include <cstdio>

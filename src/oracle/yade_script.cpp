@@ -39,8 +39,8 @@ const char* kMapping = R"py(#
 }  // namespace
 
 std::string yade_script(const Case& c) {
-  if (!c.yade_cannot.empty() || !c.impact)
-    throw std::invalid_argument(c.name + ": YADE cannot run it: " + c.yade_cannot);
+  if (!c.yade_cannot.empty()) throw std::invalid_argument(c.name + ": YADE cannot run it: " + c.yade_cannot);
+  if (!c.impact) throw std::invalid_argument(c.name + ": YADE scripts are written for the impact cases only");
   const Impact& p = *c.impact;
   const double G = p.E / (2.0 * (1.0 + p.nu));
   const double kno = 4.0 / 3.0 * p.E / (1.0 - p.nu * p.nu) * std::sqrt(p.R);

@@ -147,8 +147,7 @@ inline ContactMotion<T> contact_motion(const TwoBalls<T>& k, double dt) {
 // Ball-ball contact for one step, called only while the balls overlap (Un > 0); the stored
 // shear force is rotated onto the new plane before the increment.
 template <class T>
-inline ContactStep<T> contact_step(LinearContact<T>& s, const TwoBalls<T>& k,
-                                              double dt) {
+inline ContactStep<T> contact_step(LinearContact<T>& s, const TwoBalls<T>& k, double dt) {
   const ContactMotion<T> m = contact_motion(k, dt);
   ContactStep<T> out;
   out.Fj = update_contact(s, m.n, m.n_mid, m.Un, m.V, m.twist, dt, out.slip);

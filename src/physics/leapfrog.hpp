@@ -5,8 +5,8 @@
 //   damping work booked trapezoidally: 1/2 (Fd(n-1) + Fd(n)) . dx,  body work F_body . dx,
 //   kinetic energy at step n: 1/2 m v(n-1/2) . v(n+1/2),
 // and the same for the spin with the moment, the applied moment and the moment of inertia.
-// Written over the number type T (core/v3.hpp) as the pair laws: T = double for one ball, Lane2 or
-// Lane4 for consecutive balls, the same bits (the engine's two- and four-lane runs agree,
+// Written over the number type T (core/v3.hpp) as the pair laws: T = double for one ball, a lane
+// type of src/lanes/ for consecutive balls, the same bits (the engine's lane runs agree,
 // tests/golden/test_determinism.cpp). The sums over balls stay with the caller, which adds
 // each ball's terms in ball order.
 #pragma once

@@ -6,6 +6,9 @@
 # The LAMMPS part runs Debian's lmp (tools/install-deps.sh installs it). The YADE scripts run
 # here without YADE, through tests/cli/yade_standin.py (tools/oracle-yade.sh runs them in YADE).
 # tools/oracle-yade.sh's refusals are checked too (no DIR; no yade on the PATH).
+# crush_agglomerate's expected values are crumble's reference run of it, so crumble passing it
+# is a golden check (the build still gives that run); its bands are shown to discriminate by
+# the spoilt runs below and to hold the chaotic spread by ctest oracle_spread.
 # Usage: test_oracle.sh CRUMBLE WORKDIR YADE_STANDIN ORACLE_YADE_SH
 set -u
 crumble=$1
@@ -16,8 +19,9 @@ rm -rf "$work"; mkdir -p "$work"
 fail() { echo "FAIL: $*"; exit 1; }
 
 "$crumble" oracle list > "$work/list" || fail "oracle list failed"
-grep -q "^co2_al_alloy .*yes" "$work/list" || fail "oracle list: no co2_al_alloy for LAMMPS: $(cat "$work/list")"
-grep -q "^co3_al_oxide_e05 .*no" "$work/list" || fail "oracle list: co3_al_oxide_e05 should say LAMMPS cannot"
+# Columns: case, family, lammps, yade, what.
+[ -n "$(awk '$1 == "co2_al_alloy" && $3 == "yes"' "$work/list")" ] || fail "oracle list: no co2_al_alloy for LAMMPS: $(cat "$work/list")"
+[ -n "$(awk '$1 == "co3_al_oxide_e05" && $3 == "no"' "$work/list")" ] || fail "oracle list: co3_al_oxide_e05 should say LAMMPS cannot"
 yade_cases=$(awk 'NR > 1 && $4 == "yes" { print $1 }' "$work/list")
 [ "$(echo $yade_cases | wc -w)" = 7 ] || fail "oracle list: YADE should run 7 cases: $(cat "$work/list")"
 
@@ -50,8 +54,10 @@ grep -q "^peak_force .*FAIL" "$work/spoilt.log" || fail "peak_force not failed: 
 grep -q "^co3_al_oxide_e05 .*not exported for YADE: .*never lets the dashpot pull" "$work/yade.log" ||
   fail "export all --for yade: co3_al_oxide_e05 not refused with its reason: $(cat "$work/yade.log")"
 [ ! -e "$work/yade/co3_al_oxide_e05" ] || fail "co3_al_oxide_e05: a folder written for YADE"
-scene_value() { sed -n "s/^$1 = \[*\([^],]*\).*/\1/p" "$work/crumble/$c/scene.toml" | head -1; }
-script_value() { sed -n "s/^$1 = (*\([^ ,)]*\).*/\1/p" "$work/yade/$c/case.py"; }
+# A value, every component of a vector, as numbers printed alike (%.17g: "0" and "0.0" agree).
+as_numbers() { tr -d '[]() ' | awk -F, '{ for (k = 1; k <= NF; ++k) printf "%s%.17g", (k > 1 ? "," : ""), $k; print "" }'; }
+scene_value() { sed -n "s/^$1 = \([^#]*\).*/\1/p" "$work/crumble/$c/scene.toml" | head -1 | as_numbers; }
+script_value() { sed -n "s/^$1 = \([^#]*\).*/\1/p" "$work/yade/$c/case.py" | as_numbers; }
 for c in $yade_cases; do
   d="$work/yade/$c"
   [ -f "$d/case.py" ] && [ -f "$d/expected.json" ] || fail "$c: case.py or expected.json not written for YADE"
@@ -78,7 +84,6 @@ mkdir -p "$work/no-yade" && ln -sf "$(command -v dirname)" "$work/no-yade/dirnam
 PATH="$work/no-yade" /bin/sh "$tool" "$work/t" --crumble "$crumble" > "$work/out" 2>&1; code=$?
 [ "$code" = 2 ] && grep -q "yade is not installed; on Debian 12: apt-get install -y --no-install-recommends yade" "$work/out" ||
   fail "oracle-yade.sh without yade: exit $code: $(cat "$work/out")"
-
 
 # Each bond case with both strengths 2% lower fails on every quantity the strength sets.
 for c in $(sed -n '2,$s/^\(bond_[a-z]*\) .*/\1/p' "$work/list"); do
@@ -130,7 +135,7 @@ printf 'time,drive,energy,broken\n0,0,0,0\n' > "$work/noload/trace.csv"
 [ "$code" = 2 ] && grep -q "not exported for LAMMPS" "$work/out" && [ ! -e "$work/l/co3_al_oxide_e05/in.lammps" ] ||
   fail "a case LAMMPS cannot express: exit $code: $(cat "$work/out")"
 "$crumble" oracle export bond_twist "$work/y" --for yade > "$work/out" 2>&1; code=$?
-[ "$code" = 2 ] && grep -q "no YADE scripts for bonded cases" "$work/out" || fail "bond --for yade: exit $code: $(cat "$work/out")"
+[ "$code" = 2 ] && grep -q "not exported for YADE: YADE's cohesive laws .* are not mapped onto the parallel bond" "$work/out" || fail "bond --for yade: exit $code: $(cat "$work/out")"
 
 # LAMMPS: every case it can express, run with Debian's lmp and judged.
 command -v lmp > /dev/null || fail "lmp (Debian's lammps) is not installed: run tools/install-deps.sh"

@@ -1,5 +1,5 @@
 // The leapfrog update of free balls (physics/leapfrog.hpp) and the moves of consecutive Vec3
-// into lanes (lanes/lane2.hpp): the engine integrates two or four balls per instruction, which
+// into lanes (lanes/lane2.hpp): the engine integrates two, four or eight balls per instruction, which
 // must give the bits of one ball at a time.
 #include <gtest/gtest.h>
 #include <rapidcheck.h>
