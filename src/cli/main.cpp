@@ -25,6 +25,7 @@
 #include "io/prepared.hpp"
 #include "io/run_output.hpp"
 #include "io/scene_toml.hpp"
+#include "protocol/stages.hpp"
 #include "oracle/oracle.hpp"
 #include "oracle/yade_script.hpp"
 #ifdef CRUMBLE_HAVE_VTK
@@ -116,8 +117,7 @@ void print_plan(const SceneSpec& spec, const Simulation& sim, const BuildReport&
   std::string spin;
   for (const StageSpec& st : spec.stages) {
     Scene probe = s;  // can_spin under the stage's friction
-    probe.stage_friction = st.friction ? *st.friction : -1.0;
-    probe.stage_intra_friction = st.intra_friction ? *st.intra_friction : -1.0;
+    set_stage_friction(probe, st);
     spin += (spin.empty() ? "" : ", ") + st.name + (can_spin(probe) ? " on" : " off");
   }
   std::printf("             rotation       %s (off: no friction, bond, applied moment or spin)\n", spin.c_str());

@@ -103,8 +103,7 @@ struct StageRunner {
   // strains and cumulative energies restart at zero, N_p and the initial PSD are recorded).
   void begin() {
     Scene& s = sim.scene;
-    s.stage_friction = st.friction ? *st.friction : -1.0;
-    s.stage_intra_friction = st.intra_friction ? *st.intra_friction : -1.0;
+    set_stage_friction(s, st);
     s.suspend_breakage = st.unbreakable_bonds;
     s.damping = st.local_damping ? *st.local_damping : spec.run.local_damping;
     update_neighbors(sim, true);
@@ -135,6 +134,11 @@ std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0) {
 }
 
 }  // namespace
+
+void set_stage_friction(Scene& s, const StageSpec& st) {
+  s.stage_friction = st.friction ? *st.friction : -1.0;
+  s.stage_intra_friction = st.intra_friction ? *st.intra_friction : -1.0;
+}
 
 std::vector<StageResult> run_stages(Simulation& sim, const SceneSpec& spec, const RunHooks& hooks,
                                     RunProgress p) {

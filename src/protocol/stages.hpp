@@ -75,6 +75,12 @@ struct RunProgress {
   std::vector<StageResult> results;  // stages finished
 };
 
+// The contact friction the stage gives ball-ball contacts (MODEL section 5), from its
+// `friction` and `intra_friction` (absent: -1, the materials' own min(mu_i, mu_j)), into
+// Scene::stage_friction and stage_intra_friction, the one place the engine reads it from (each
+// pair's mu is derived from it, engine/verlet_list.cpp).
+void set_stage_friction(Scene& s, const StageSpec& st);
+
 // Runs the stages of the scene from `progress` (a fresh RunProgress: from the start) and
 // returns the results of every stage; throws StageFailure with a message saying how far it got.
 std::vector<StageResult> run_stages(Simulation& sim, const SceneSpec& spec, const RunHooks& hooks,
