@@ -106,7 +106,7 @@ std::string tension_deck(const Case& c, const Drive& d) {
   const PaperMaterials& m = kPaper;
   const double r0 = 2.0 * kPairRadius;
   std::ostringstream s;
-  s << deck_comment(c.name, c.summary) << "units si\natom_style hybrid sphere bond\natom_modify map array\nboundary f f f\ncomm_modify vel yes\n"
+  s << deck_comment(c.name, c.summary, "lammps", "lmp -in in.lammps") << "units si\natom_style hybrid sphere bond\natom_modify map array\nboundary f f f\ncomm_modify vel yes\n"
     << "region box block -0.01 0.01 -0.01 0.01 -0.01 0.01 units box\n"
     << "create_box 1 box bond/types 1 extra/bond/per/atom 1 extra/special/per/atom 1\n"
     << "create_atoms 1 single 0 0 0 units box\ncreate_atoms 1 single " << exact_text(r0) << " 0 0 units box\n"

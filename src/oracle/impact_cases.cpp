@@ -23,20 +23,18 @@ const char* kNoTsujiDamping =
     "its dashpot (gran/hertz/history: c ~ sqrt(overlap)) is not the Tsuji form these cases use "
     "(c ~ overlap^(1/4), MODEL (62)), and Debian 12's LAMMPS has no option for it";
 
-std::string num(double x) { return exact_text(x); }
-
 std::string crumble_scene(const Case& c, const Impact& p) {
   std::ostringstream s;
-  s << scene_comment(c.name, c.summary) << "[run]\ndt = " << num(p.dt) << "\nlocal_damping = 0.0\n\n"
-    << "[[material]]\nname = \"sphere\"\ndensity = " << num(p.rho) << "\ncontact = \"hertz_mindlin\"\n"
-    << "young_modulus = " << num(p.E) << "\npoisson_ratio = " << num(p.nu) << "\nfriction = " << num(p.mu) << "\n";
+  s << scene_comment(c.name, c.summary) << "[run]\ndt = " << exact_text(p.dt) << "\nlocal_damping = 0.0\n\n"
+    << "[[material]]\nname = \"sphere\"\ndensity = " << exact_text(p.rho) << "\ncontact = \"hertz_mindlin\"\n"
+    << "young_modulus = " << exact_text(p.E) << "\npoisson_ratio = " << exact_text(p.nu) << "\nfriction = " << exact_text(p.mu) << "\n";
   // The rebound case as Tsuji's relation is derived (the dashpot may pull); the oblique ones
   // without tension, as the paper's codes (the impulse picture takes the net normal impulse).
-  if (p.e < 1.0) s << "restitution = " << num(p.e) << "\n" << (p.vt > 0.0 ? "no_tension = true\n" : "");
-  s << "\n[[ball]]\nmaterial = \"sphere\"\nposition = [0, 0, " << num(p.R) << "]\nradius = " << num(p.R)
-    << "\nvelocity = [" << num(p.vt) << ", 0, " << num(-p.vn) << "]\n\n"
+  if (p.e < 1.0) s << "restitution = " << exact_text(p.e) << "\n" << (p.vt > 0.0 ? "no_tension = true\n" : "");
+  s << "\n[[ball]]\nmaterial = \"sphere\"\nposition = [0, 0, " << exact_text(p.R) << "]\nradius = " << exact_text(p.R)
+    << "\nvelocity = [" << exact_text(p.vt) << ", 0, " << exact_text(-p.vn) << "]\n\n"
     << "[[wall]]\nname = \"plane\"\npoint = [0, 0, 0]\nnormal = [0, 0, 1]\nyoung_modulus = \"rigid\"\npoisson_ratio = 0.0\n"
-    << "friction = " << num(p.mu) << "\n\n"
+    << "friction = " << exact_text(p.mu) << "\n\n"
     << "[[stage]]\nname = \"impact\"\nkind = \"free\"\nsteps = " << p.steps << "\n\n"
     << "[output]\nhistory_every = 1\n";
   return s.str();
@@ -48,16 +46,16 @@ std::string lammps_deck(const Case& c, const Impact& p) {
   const double Kn = 4.0 / 3.0 * p.E / (1.0 - p.nu * p.nu);
   const double Kt = 8.0 * (p.E / (2.0 * (1.0 + p.nu))) / (2.0 - p.nu);
   std::ostringstream s;
-  s << deck_comment(c.name, c.summary) << "units si\natom_style sphere\natom_modify map array\nboundary f f f\nnewton off\ncomm_modify vel yes\n"
+  s << deck_comment(c.name, c.summary, "lammps", "lmp -in in.lammps") << "units si\natom_style sphere\natom_modify map array\nboundary f f f\nnewton off\ncomm_modify vel yes\n"
     << "region box block -1 1 -1 1 -0.5 1 units box\ncreate_box 1 box\n"
-    << "create_atoms 1 single 0 0 " << num(p.R) << " units box\n"
-    << "set atom 1 diameter " << num(2.0 * p.R) << " density " << num(p.rho) << "\n"
-    << "velocity all set " << num(p.vt) << " 0 " << num(-p.vn) << " units box\n"
-    << "pair_style gran/hertz/history " << num(Kn) << " " << num(Kt) << " 0 0 " << num(p.mu) << " 0\n"
+    << "create_atoms 1 single 0 0 " << exact_text(p.R) << " units box\n"
+    << "set atom 1 diameter " << exact_text(2.0 * p.R) << " density " << exact_text(p.rho) << "\n"
+    << "velocity all set " << exact_text(p.vt) << " 0 " << exact_text(-p.vn) << " units box\n"
+    << "pair_style gran/hertz/history " << exact_text(Kn) << " " << exact_text(Kt) << " 0 0 " << exact_text(p.mu) << " 0\n"
     << "pair_coeff * *\n"
-    << "fix plane all wall/gran hertz/history " << num(Kn) << " " << num(Kt) << " 0 0 " << num(p.mu)
+    << "fix plane all wall/gran hertz/history " << exact_text(Kn) << " " << exact_text(Kt) << " 0 0 " << exact_text(p.mu)
     << " 0 zplane 0.0 NULL\n"
-    << "fix integrate all nve/sphere\ntimestep " << num(p.dt) << "\n"
+    << "fix integrate all nve/sphere\ntimestep " << exact_text(p.dt) << "\n"
     << "variable t equal time\nvariable f equal fz[1]\nvariable vn equal vz[1]\nvariable vt equal vx[1]\n"
     << "compute spin all property/atom omegay\nvariable w equal c_spin[1]\n"
     << "fix trace all print 1 \"${t},${f},${vn},${vt},${w}\" file trace.csv screen no title \"time,force,vn,vt,spin\"\n"

@@ -53,10 +53,10 @@ std::string scene_comment(const std::string& name, const std::string& summary) {
          " .` (the expected values: expected.json).\n";
 }
 
-std::string deck_comment(const std::string& name, const std::string& summary) {
-  return "# " + summary + "\n# Exported by `crumble oracle export " + name +
-         " DIR --for lammps`; run `lmp -in in.lammps` in this\n# folder (it writes trace.csv), then `crumble oracle "
-         "judge " + name + " .`.\n";
+std::string deck_comment(const std::string& name, const std::string& summary, const std::string& peer,
+                         const std::string& run) {
+  return "# " + summary + "\n# Exported by `crumble oracle export " + name + " DIR --for " + peer + "`; run `" + run +
+         "` in this\n# folder (it writes trace.csv), then `crumble oracle judge " + name + " .`.\n";
 }
 
 std::string trace_in(const std::string& dir) {

@@ -71,10 +71,12 @@ Observed observe(const Case& c, const std::string& dir);
 // returns the number of failures.
 int judge(const Case& c, const Observed& o, std::FILE* out);
 
-// For the families. The comment lines that open an exported crumble scene and LAMMPS deck:
-// the case's summary, and how to run and judge it.
+// For the families. The comment lines that open an exported crumble scene, and a peer's deck
+// or script (peer: the --for value; run: the command that runs it in the case folder): the
+// case's summary, and how to run and judge it.
 std::string scene_comment(const std::string& name, const std::string& summary);
-std::string deck_comment(const std::string& name, const std::string& summary);
+std::string deck_comment(const std::string& name, const std::string& summary, const std::string& peer,
+                         const std::string& run);
 // DIR/trace.csv when the other code wrote one there, else empty (crumble's run folder is read).
 std::string trace_in(const std::string& dir);
 // The values in the order of c.quantities, named by them, read from `source`.

@@ -16,8 +16,6 @@ const char* const kYadeDashpotNeverPulls =
 
 namespace {
 
-std::string num(double x) { return exact_text(x); }
-
 // The script's explanation of the mapping, the same for every case.
 const char* kMapping = R"py(#
 # The contact is that of docs/MODEL.md sections 2b and 2c, in YADE's Hertz-Mindlin law
@@ -47,23 +45,20 @@ std::string yade_script(const Case& c) {
   const double kso = 8.0 * G / (2.0 - p.nu) * std::sqrt(p.R);
   const double beta = p.e < 1.0 ? std::sqrt(5.0 / 6.0) * damping_ratio(p.e) : 0.0;  // ratio of c to 2 sqrt(m k)
   std::ostringstream s;
-  s << "# " << c.summary << "\n"
-    << "# Exported by `crumble oracle export " << c.name << " DIR --for yade`; run `yade -n -x case.py` in\n"
-    << "# this folder (it writes trace.csv), then `crumble oracle judge " << c.name << " .`.\n"
-    << kMapping
+  s << deck_comment(c.name, c.summary, "yade", "yade -n -x case.py") << kMapping
     << "import math\nimport sys\n\n"
-    << "E = " << num(p.E) << "  # Pa, the ball's Young's modulus (the plane is rigid)\n"
-    << "NU = " << num(p.nu) << "  # the ball's Poisson's ratio\n"
-    << "DENSITY = " << num(p.rho) << "  # kg/m^3\n"
-    << "R = " << num(p.R) << "  # m, the ball's radius\n"
-    << "VELOCITY = (" << num(p.vt) << ", 0.0, " << num(-p.vn) << ")  # m/s, incident\n"
-    << "FRICTION = " << num(p.mu) << "  # Coulomb's coefficient of ball and plane\n"
-    << "RESTITUTION = " << num(p.e) << "  # e (1: no dashpots)\n"
-    << "BETA = " << num(beta) << "  # sqrt(5/6) zeta(e), both dashpots\n"
-    << "DT = " << num(p.dt) << "  # s\n"
+    << "E = " << exact_text(p.E) << "  # Pa, the ball's Young's modulus (the plane is rigid)\n"
+    << "NU = " << exact_text(p.nu) << "  # the ball's Poisson's ratio\n"
+    << "DENSITY = " << exact_text(p.rho) << "  # kg/m^3\n"
+    << "R = " << exact_text(p.R) << "  # m, the ball's radius\n"
+    << "VELOCITY = (" << exact_text(p.vt) << ", 0.0, " << exact_text(-p.vn) << ")  # m/s, incident\n"
+    << "FRICTION = " << exact_text(p.mu) << "  # Coulomb's coefficient of ball and plane\n"
+    << "RESTITUTION = " << exact_text(p.e) << "  # e (1: no dashpots)\n"
+    << "BETA = " << exact_text(beta) << "  # sqrt(5/6) zeta(e), both dashpots\n"
+    << "DT = " << exact_text(p.dt) << "  # s\n"
     << "STEPS = " << p.steps << "\n"
-    << "KNO = " << num(kno) << "  # N/m^(3/2), 4/3 E/(1 - nu^2) sqrt(R)\n"
-    << "KSO = " << num(kso) << "  # N/m^(3/2), 8 G/(2 - nu) sqrt(R)\n\n"
+    << "KNO = " << exact_text(kno) << "  # N/m^(3/2), 4/3 E/(1 - nu^2) sqrt(R)\n"
+    << "KSO = " << exact_text(kso) << "  # N/m^(3/2), 8 G/(2 - nu) sqrt(R)\n\n"
     << R"py(material = O.materials.append(FrictMat(young=2.0 * math.sqrt(2.0) * E, poisson=NU, density=DENSITY,
                                           frictionAngle=math.atan(FRICTION)))
 plane = O.bodies.append(box(center=(0, 0, -R), extents=(20 * R, 20 * R, R), fixed=True, material=material))
