@@ -7,7 +7,7 @@ endif()
 # The oracle: published cases for other codes and the judge of their results (above the engine).
 add_library(crumble_oracle STATIC src/oracle/oracle.cpp src/oracle/csv_table.cpp src/oracle/impact_cases.cpp
             src/oracle/paper_materials.cpp src/oracle/bonded_pair.cpp src/oracle/bond_cases.cpp
-            src/oracle/crush_cases.cpp src/oracle/yade_script.cpp)
+            src/oracle/crush_cases.cpp src/oracle/impact_yade.cpp src/oracle/bond_yade.cpp)
 target_link_libraries(crumble_oracle PUBLIC crumble_core crumble_specimen)
 add_executable(crumble src/cli/main.cpp)
 # The commit the binary was configured from, recorded in summary.json.

@@ -27,7 +27,6 @@
 #include "io/scene_toml.hpp"
 #include "protocol/stages.hpp"
 #include "oracle/oracle.hpp"
-#include "oracle/yade_script.hpp"
 #ifdef CRUMBLE_HAVE_VTK
 #include "io/scene_frames.hpp"
 #include "io/vtk_read.hpp"
@@ -457,7 +456,7 @@ int cmd_oracle_export(const std::string& name, const std::string& dir, const std
     std::filesystem::create_directories(folder);
     write_text(folder, "expected.json", oracle::expected_json(*c));
     const char* file = peer == "lammps" ? "in.lammps" : peer == "yade" ? "case.py" : "scene.toml";
-    write_text(folder, file, peer == "lammps" ? c->lammps : peer == "yade" ? oracle::yade_script(*c) : c->scene);
+    write_text(folder, file, peer == "lammps" ? c->lammps : peer == "yade" ? c->yade : c->scene);
     std::printf("%-26s %s/%s\n", c->name.c_str(), folder.c_str(), file);
   }
   // A single case that the peer cannot express is an error; `all` exports what it can.

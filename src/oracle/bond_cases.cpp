@@ -8,16 +8,13 @@
 #include <stdexcept>
 
 #include "core/number_text.hpp"
+#include "oracle/bond_yade.hpp"
 #include "oracle/bonded_pair.hpp"
 #include "oracle/csv_table.hpp"
 #include "oracle/families.hpp"
 #include "oracle/paper_materials.hpp"
 
 namespace crumble::oracle {
-
-const char* const kNoYadeBond =
-    "YADE's cohesive laws (CohFrictMat, JCFpm) are not mapped onto the parallel bond of MODEL section 3 (stiffness "
-    "per unit area, rim stresses, mid-step increments), so no YADE script is written; export it --for crumble";
 
 namespace {
 
@@ -40,6 +37,9 @@ struct Drive {
   const char *drive_text, *load_text;  // trace.csv's drive and load columns of the case, in words
   double drive_c, load_c, energy_c;  // at failure: m or rad, N or N m, J
   const char *drive_reason, *load_reason;
+  // trace.csv's drive and load as Python over YADE's state s1 and force f, torque t of ball 1
+  // (bond_yade.hpp); nullptr where YADE cannot express the failure (kNoYadeMomentStrength).
+  const char *yade_drive = nullptr, *yade_load = nullptr;
 };
 
 // A step of each drive moves it by 1/25000 = 4e-5 of its value at failure; the state a code
@@ -63,7 +63,7 @@ std::vector<Drive> drives() {
        {{0.1, 0, 0}, {0, 0, 0}, {0, 0, 0}}, 0.1, "opening_at_failure", "m", "force_at_failure", "N",
        "the opening |x1 - x0| - 2 r", "the force on ball 1 along -x",
        m.sigma_c / m.kn_bar, m.sigma_c * kA, m.sigma_c * m.sigma_c * kA / (2.0 * m.kn_bar), kStepReason,
-       "the last intact step holds sigma_c A less one increment (4e-5)"},
+       "the last intact step holds sigma_c A less one increment (4e-5)", "s1.pos[0] - 2 * R", "-f[0]"},
       {"bond_shear", "Parallel bond slid across at 0.1 m/s to failure (|Fbs| = tau_c A)",
        {{0, 0.1, 0}, {0, 0, 0}, {0, 0, 0}}, 0.1, "travel_at_failure", "m", "force_at_failure", "N",
        "ball 1's travel along +y", "the force on ball 1 along -y",
@@ -71,7 +71,7 @@ std::vector<Drive> drives() {
        "a step is 4e-5 of it; the bond's plane turns by travel/(2 r) = 0.025 rad, so the travel at failure is "
        "2 r sinh(tau_c/(2 r ks_bar)), 1e-4 above tau_c/ks_bar; 1e-3 leaves a code 25 steps of centring",
        "the force on the sliding ball along the slide is |Fbs| cos(0.025) + Fbn sin(0.025), within 1e-5 of tau_c A "
-       "(the two turns cancel to first order), less one increment (4e-5)"},
+       "(the two turns cancel to first order), less one increment (4e-5)", "s1.pos[1]", "-f[1]"},
       {"bond_bending", "Parallel bond bent by counter-rotating balls (200 rad/s each) to failure (|Mbs| = sigma_c I / Rb)",
        {{0, 0, 0}, {0, 0, -200.0}, {0, 0, 200.0}}, 400.0, "rotation_at_failure", "rad", "moment_at_failure", "N m",
        "ball 1's rotation about +z less ball 0's", "the torque on ball 1 about -z",
@@ -90,7 +90,8 @@ std::vector<Drive> drives() {
        "ball 1's rotation about +z", "the torque on ball 1 about -z",
        theta_spin, m.tau_c * kA * r + m.kn_bar * kI * theta_spin,
        m.tau_c * m.tau_c * kA / (2.0 * m.ks_bar) + 0.5 * m.kn_bar * kI * theta_spin * theta_spin, kStepReason,
-       "the torque r |Fbs| + |Mbs| on the spun ball; the last intact step is one increment (4e-5) below"},
+       "the torque r |Fbs| + |Mbs| on the spun ball; the last intact step is one increment (4e-5) below",
+       "s1.rot()[2]", "-t[2]"},
   };
 }
 
@@ -199,7 +200,11 @@ std::vector<Case> bond_cases() {
                 "holds, 1 from the step it breaks), one row per step";
     if (c.name == "bond_tension") c.lammps = tension_deck(c, d);
     else c.lammps_cannot = kNoMomentBond;
-    c.yade_cannot = kNoYadeBond;
+    if (d.yade_drive)
+      c.yade = bond_yade_script(deck_comment(c.name, c.summary, "yade", "yade -n -x case.py"), d.motion, d.yade_drive,
+                                d.yade_load, kSteps);
+    else
+      c.yade_cannot = kNoYadeMomentStrength;
     c.observer = observe_bond;
     c.scene = bonded_pair_scene(scene_comment(c.name, c.summary), d.motion, kSteps);
     v.push_back(std::move(c));

@@ -19,6 +19,12 @@ namespace crumble::oracle {
 
 namespace {
 
+// Why no YADE script is written.
+const char* kNoYade =
+    "YADE 2023.02a's cohesive contact (CohFrictPhys) breaks on its normal and shear forces apart, with no strength "
+    "for its moments, where the agglomerate's bonds fail on their combined rim stresses (MODEL (27), (28)), and it "
+    "has no Cundall local damping; export it --for crumble";
+
 constexpr double kAggRadius = 2.0e-3;  // m, R: D = 4 mm, inside the paper's 2.8-5 mm
 constexpr std::uint64_t kSeed = 1;     // the agglomerate's rotation and removed balls
 constexpr double kSpeed = 0.02;        // m/s, the platens' closing speed (each moves at half)
@@ -152,7 +158,7 @@ std::vector<Case> crush_cases() {
               "the mean of the two platens' normal forces on it), bonds_broken (the bonds broken so far), fragments "
               "(groups of balls joined by intact bonds, a lone ball one), a row at least every 1e-7 m of closure to 4e-4 m";
   c.lammps_cannot = "Debian 12's LAMMPS has no parallel bond (no BPM package) and no Cundall local damping";
-  c.yade_cannot = kNoYadeBond;
+  c.yade_cannot = kNoYade;
   c.observer = observe_crush;
   c.scene = crush_scene(c.name, c.summary);
   return {c};

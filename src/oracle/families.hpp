@@ -14,7 +14,4 @@ std::vector<Case> bond_cases();
 // One agglomerate crushed between two platens (crush_cases.cpp).
 std::vector<Case> crush_cases();
 
-// Why the bonded cases (bond and crush families) are not exported for YADE (bond_cases.cpp).
-extern const char* const kNoYadeBond;
-
 }  // namespace crumble::oracle

@@ -1,6 +1,6 @@
 // The impact family: Chung and Ooi's sphere-on-plane benchmarks ("Benchmark tests for verifying
 // discrete element modelling codes at particle impact level"), as crumble scenes, Debian
-// LAMMPS decks and YADE scripts (yade_script.cpp), judged on the force trace and the rebound (docs/ORACLE.md).
+// LAMMPS decks and YADE scripts (impact_yade.cpp), judged on the force trace and the rebound (docs/ORACLE.md).
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -10,7 +10,7 @@
 #include "core/number_text.hpp"
 #include "oracle/csv_table.hpp"
 #include "oracle/families.hpp"
-#include "oracle/yade_script.hpp"
+#include "oracle/impact_yade.hpp"
 #include "oracle/hertz_impact.hpp"
 
 namespace crumble::oracle {
@@ -142,6 +142,7 @@ Case impact(std::string name, std::string summary, std::string material, double 
   c.scene = crumble_scene(c, p);
   if (c.lammps_cannot.empty()) c.lammps = lammps_deck(c, p);
   c.impact = std::move(p);
+  if (c.yade_cannot.empty()) c.yade = impact_yade_script(c);
   return c;
 }
 

@@ -59,6 +59,12 @@ std::string deck_comment(const std::string& name, const std::string& summary, co
          "` in this\n# folder (it writes trace.csv), then `crumble oracle judge " + name + " .`.\n";
 }
 
+std::string yade_trace_writer(const std::string& columns) {
+  return "with open(\"trace.csv\", \"w\") as out:\n    out.write(\"" + columns +
+         "\\n\")\n    for row in rows:\n        out.write(\",\".join(\"%.17g\" % x for x in row) + \"\\n\")\n"
+         "print(\"case.py: wrote trace.csv, %d rows\" % len(rows))\n";
+}
+
 std::string trace_in(const std::string& dir) {
   const std::string path = dir + "/trace.csv";
   return std::ifstream(path) ? path : std::string();

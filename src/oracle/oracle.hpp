@@ -54,7 +54,8 @@ struct Case {
   std::vector<Quantity> quantities;
   std::string results;                // expected.json's "results": the trace.csv layout, in words
   std::string lammps_cannot;          // empty: Debian 12's LAMMPS can run it; else why not
-  std::string yade_cannot;            // empty: YADE 2023.02a can run it (oracle/yade_script.hpp); else why not
+  std::string yade;                   // case.py; empty where yade_cannot says why
+  std::string yade_cannot;            // empty: YADE 2023.02a can run it (impact_yade.hpp, bond_yade.hpp); else why not
   Observer observer = nullptr;
   std::optional<Impact> impact;       // the impact family's parameters
 };
@@ -77,6 +78,9 @@ int judge(const Case& c, const Observed& o, std::FILE* out);
 std::string scene_comment(const std::string& name, const std::string& summary);
 std::string deck_comment(const std::string& name, const std::string& summary, const std::string& peer,
                          const std::string& run);
+// The end of a YADE script: writes its list `rows` to trace.csv under the header `columns`
+// (comma-separated), each number with 17 significant digits.
+std::string yade_trace_writer(const std::string& columns);
 // DIR/trace.csv when the other code wrote one there, else empty (crumble's run folder is read).
 std::string trace_in(const std::string& dir);
 // The values in the order of c.quantities, named by them, read from `source`.

@@ -23,7 +23,7 @@ fail() { echo "FAIL: $*"; exit 1; }
 [ -n "$(awk '$1 == "co2_al_alloy" && $3 == "yes"' "$work/list")" ] || fail "oracle list: no co2_al_alloy for LAMMPS: $(cat "$work/list")"
 [ -n "$(awk '$1 == "co3_al_oxide_e05" && $3 == "no"' "$work/list")" ] || fail "oracle list: co3_al_oxide_e05 should say LAMMPS cannot"
 yade_cases=$(awk 'NR > 1 && $4 == "yes" { print $1 }' "$work/list")
-[ "$(echo $yade_cases | wc -w)" = 7 ] || fail "oracle list: YADE should run 7 cases: $(cat "$work/list")"
+[ "$(echo $yade_cases | wc -w)" = 10 ] || fail "oracle list: YADE should run 10 cases: $(cat "$work/list")"
 
 # crumble's own runs of every case pass.
 "$crumble" oracle export all "$work/crumble" > "$work/export.log" || fail "export --for crumble failed"
@@ -58,20 +58,52 @@ grep -q "^co3_al_oxide_e05 .*not exported for YADE: .*never lets the dashpot pul
 as_numbers() { tr -d '[]() ' | awk -F, '{ for (k = 1; k <= NF; ++k) printf "%s%.17g", (k > 1 ? "," : ""), $k; print "" }'; }
 scene_value() { sed -n "s/^$1 = \([^#]*\).*/\1/p" "$work/crumble/$c/scene.toml" | head -1 | as_numbers; }
 script_value() { sed -n "s/^$1 = \([^#]*\).*/\1/p" "$work/yade/$c/case.py" | as_numbers; }
+# The bond material's value of a key (the ball material has keys of the same names).
+bond_value() { sed -n "/^\[\[bond_material\]\]/,/^\$/s/^$1 = \([^#]*\).*/\1/p" "$work/crumble/$c/scene.toml" | as_numbers; }
+# The stand-in's ball 1 has rotation (0.1, 0.2, 0.3) rad, force (-1, -2, 3) N, torque (5, -6, 7) N m:
+# each bond case's trace.csv drive and load columns, read off them with the case's component and sign.
+standin_drive_load() {
+  case $1 in
+    bond_tension) echo "0,1" ;;    # opening x1 - 2 r; force along -x
+    bond_shear) echo "0,2" ;;      # travel y1; force along -y
+    bond_spin) echo "0.3,-7" ;;    # rotation about +z; torque about -z
+  esac
+}
 for c in $yade_cases; do
   d="$work/yade/$c"
   [ -f "$d/case.py" ] && [ -f "$d/expected.json" ] || fail "$c: case.py or expected.json not written for YADE"
   python3 -m py_compile "$d/case.py" || fail "$c: case.py is not valid Python"
-  for pair in E:young_modulus NU:poisson_ratio DENSITY:density R:radius VELOCITY:velocity FRICTION:friction \
-              DT:dt STEPS:steps; do
-    [ "$(script_value "${pair%%:*}")" = "$(scene_value "${pair#*:}")" ] ||
-      fail "$c: case.py has ${pair%%:*} = $(script_value "${pair%%:*}"), the scene ${pair#*:} = $(scene_value "${pair#*:}")"
-  done
-  e=$(scene_value restitution)
-  [ "$(script_value RESTITUTION)" = "${e:-1}" ] || fail "$c: case.py's RESTITUTION is not the scene's ${e:-1}"
+  family=$(awk -v c="$c" '$1 == c { print $2 }' "$work/list")
+  if [ "$family" = impact ]; then
+    for pair in E:young_modulus NU:poisson_ratio DENSITY:density R:radius VELOCITY:velocity FRICTION:friction \
+                DT:dt STEPS:steps; do
+      [ "$(script_value "${pair%%:*}")" = "$(scene_value "${pair#*:}")" ] ||
+        fail "$c: case.py has ${pair%%:*} = $(script_value "${pair%%:*}"), the scene ${pair#*:} = $(scene_value "${pair#*:}")"
+    done
+    e=$(scene_value restitution)
+    [ "$(script_value RESTITUTION)" = "${e:-1}" ] || fail "$c: case.py's RESTITUTION is not the scene's ${e:-1}"
+    header="time,force,vn,vt,spin"
+  else
+    for pair in DENSITY:density R:radius V1:velocity DT:dt STEPS:steps; do
+      [ "$(script_value "${pair%%:*}")" = "$(scene_value "${pair#*:}")" ] ||
+        fail "$c: case.py has ${pair%%:*} = $(script_value "${pair%%:*}"), the scene ${pair#*:} = $(scene_value "${pair#*:}")"
+    done
+    spins=$(sed -n "s/^angular_velocity = \([^#]*\).*/\1/p" "$work/crumble/$c/scene.toml" | as_numbers | tr '\n' ' ')
+    [ "$(script_value W0) $(script_value W1) " = "$spins" ] || fail "$c: case.py's W0, W1 are not the scene's spins $spins"
+    for pair in KN_BAR:kn KS_BAR:ks SIGMA_C:normal_strength TAU_C:shear_strength LAMBDA:radius_factor; do
+      [ "$(script_value "${pair%%:*}")" = "$(bond_value "${pair#*:}")" ] ||
+        fail "$c: case.py has ${pair%%:*} = $(script_value "${pair%%:*}"), the bond material ${pair#*:} = $(bond_value "${pair#*:}")"
+    done
+    header="time,drive,load,energy,broken"
+  fi
   (cd "$d" && python3 "$standin" case.py > standin.log 2>&1) || fail "$c: case.py against the stand-in: $(cat "$d/standin.log")"
-  [ "$(head -1 "$d/trace.csv")" = "time,force,vn,vt,spin" ] || fail "$c: trace.csv header: $(head -1 "$d/trace.csv")"
+  [ "$(head -1 "$d/trace.csv")" = "$header" ] || fail "$c: trace.csv header: $(head -1 "$d/trace.csv")"
   [ "$(($(wc -l < "$d/trace.csv") - 1))" = "$(script_value STEPS)" ] || fail "$c: trace.csv has not one row per step"
+  if [ "$family" = bond ]; then
+    got=$(tail -1 "$d/trace.csv" | cut -d, -f2,3 | as_numbers)
+    [ "$got" = "$(standin_drive_load "$c" | as_numbers)" ] ||
+      fail "$c: trace.csv's drive and load from the stand-in's ball are $got, not $(standin_drive_load "$c")"
+  fi
 done
 "$crumble" oracle export co3_al_oxide_e05 "$work/y1" --for yade > "$work/out" 2>&1; code=$?
 [ "$code" = 2 ] && grep -q "not exported for YADE: .*never lets the dashpot pull" "$work/out" && [ ! -e "$work/y1/co3_al_oxide_e05" ] ||
@@ -135,7 +167,7 @@ printf 'time,drive,energy,broken\n0,0,0,0\n' > "$work/noload/trace.csv"
 [ "$code" = 2 ] && grep -q "not exported for LAMMPS" "$work/out" && [ ! -e "$work/l/co3_al_oxide_e05/in.lammps" ] ||
   fail "a case LAMMPS cannot express: exit $code: $(cat "$work/out")"
 "$crumble" oracle export bond_twist "$work/y" --for yade > "$work/out" 2>&1; code=$?
-[ "$code" = 2 ] && grep -q "not exported for YADE: YADE's cohesive laws .* are not mapped onto the parallel bond" "$work/out" || fail "bond --for yade: exit $code: $(cat "$work/out")"
+[ "$code" = 2 ] && grep -q "not exported for YADE: YADE 2023.02a's cohesive contact .* no strength" "$work/out" || fail "bond --for yade: exit $code: $(cat "$work/out")"
 
 # LAMMPS: every case it can express, run with Debian's lmp and judged.
 command -v lmp > /dev/null || fail "lmp (Debian's lammps) is not installed: run tools/install-deps.sh"

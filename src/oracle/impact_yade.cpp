@@ -1,4 +1,4 @@
-#include "oracle/yade_script.hpp"
+#include "oracle/impact_yade.hpp"
 
 #include <cmath>
 #include <sstream>
@@ -36,7 +36,7 @@ const char* kMapping = R"py(#
 
 }  // namespace
 
-std::string yade_script(const Case& c) {
+std::string impact_yade_script(const Case& c) {
   if (!c.yade_cannot.empty()) throw std::invalid_argument(c.name + ": YADE cannot run it: " + c.yade_cannot);
   if (!c.impact) throw std::invalid_argument(c.name + ": YADE scripts are written for the impact cases only");
   const Impact& p = *c.impact;
@@ -104,12 +104,7 @@ for name, got, want in zip(("kno", "kso", "betan", "betas"), seen[0], (KNO, KSO,
              "contact otherwise than 2023.02a (docs/ORACLE.md, YADE)" % (name, got, want))
 if touching():
     stop("the ball still touches the plane after %d steps" % STEPS)
-with open("trace.csv", "w") as out:
-    out.write("time,force,vn,vt,spin\n")
-    for row in rows:
-        out.write(",".join("%.17g" % x for x in row) + "\n")
-print("case.py: wrote trace.csv, %d rows" % len(rows))
-)py";
+)py" << yade_trace_writer("time,force,vn,vt,spin");
   return s.str();
 }
 
