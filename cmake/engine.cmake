@@ -75,4 +75,5 @@ endif()
 
 if(CRUMBLE_TESTS)
   crumble_test(test_prepared SOURCES tests/io/test_prepared.cpp LIBS crumble_engine)
+  crumble_test(test_import_box SOURCES tests/io/test_import_box.cpp LIBS crumble_engine crumble_io)
 endif()

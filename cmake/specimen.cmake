@@ -3,7 +3,8 @@
 add_library(crumble_specimen STATIC
   ${PROJECT_SOURCE_DIR}/src/specimen/hcp_template.cpp
   ${PROJECT_SOURCE_DIR}/src/specimen/exo_packing.cpp
-  ${PROJECT_SOURCE_DIR}/src/specimen/specimen.cpp)
+  ${PROJECT_SOURCE_DIR}/src/specimen/specimen.cpp
+  ${PROJECT_SOURCE_DIR}/src/specimen/specimen_csv.cpp)
 target_link_libraries(crumble_specimen PUBLIC crumble_core)
 
 if(CRUMBLE_TESTS)

@@ -104,7 +104,7 @@ void add_contact_laws(Scene& s, const SceneSpec& spec) {
           effective_young_modulus(a.young_modulus, a.poisson_ratio, b.young_modulus, b.poisson_ratio),
           effective_shear_modulus(a.young_modulus, a.poisson_ratio, b.young_modulus, b.poisson_ratio),
           pair_restitution(a.restitution, b.restitution), a.no_tension || b.no_tension));
-  // One law per wall of the Scene: the [[wall]] entries, or the six box walls of a [specimen]
+  // One law per wall of the Scene: the [[wall]] entries, or the six box walls of a [specimen] or an [import] box
   // (linear, from [walls], no restitution of their own).
   for (const MaterialSpec& a : spec.materials)
     for (std::size_t k = 0; k < s.walls.size(); ++k) {
@@ -120,6 +120,24 @@ void add_contact_laws(Scene& s, const SceneSpec& spec) {
 void add_bond(Scene& s, const SceneSpec& spec, Index i, Index j, int material) {
   const double lambda = spec.bond_materials[std::size_t(material)].radius_factor;
   s.bonds.push_back({i, j, material, make_bond(s.x[i], s.x[j], s.r[i], s.r[j], lambda)});
+}
+
+// The six box walls of a box of edges L (m) from the origin, inward normals, at rest; z+ is the
+// top platen.
+void add_box_walls(Scene& s, const BoxWallsSpec& bw, const Vec3& L) {
+  for (int k = 0; k < 6; ++k) {
+    const int axis = k / 2;
+    const bool upper = k % 2 == 1;
+    Wall W;
+    W.name = kBoxWallNames[k];
+    W.point = Vec3::Zero();
+    if (upper) W.point[axis] = L[axis];
+    W.normal = Vec3::Zero();
+    W.normal[axis] = upper ? -1.0 : 1.0;
+    W.velocity = Vec3::Zero();
+    W.kn = bw.kn; W.ks = bw.ks; W.mu = bw.friction;
+    s.walls.push_back(W);
+  }
 }
 
 }  // namespace
@@ -148,22 +166,7 @@ Simulation build_simulation(const SceneSpec& spec, BuildReport* report) {
     rep.exo_mean_overlap = gen.exo.mean_overlap;
     rep.exo_max_overlap = gen.exo.max_overlap;
     rep.max_ball_overlap_rel = gen.max_ball_overlap_rel;
-    // The six box walls, inward normals; z+ is the top platen.
-    const BoxWallsSpec& bw = *spec.box_walls;
-    const Vec3 L = vec(sp.box);
-    for (int k = 0; k < 6; ++k) {
-      const int axis = k / 2;
-      const bool upper = k % 2 == 1;
-      Wall W;
-      W.name = kBoxWallNames[k];
-      W.point = Vec3::Zero();
-      if (upper) W.point[axis] = L[axis];
-      W.normal = Vec3::Zero();
-      W.normal[axis] = upper ? -1.0 : 1.0;
-      W.velocity = Vec3::Zero();
-      W.kn = bw.kn; W.ks = bw.ks; W.mu = bw.friction;
-      s.walls.push_back(W);
-    }
+    add_box_walls(s, *spec.box_walls, vec(sp.box));
   } else {
     for (const BallSpec& b : spec.balls) {
       add_ball(s, spec, b.material, vec(b.position), b.radius, b.agglomerate, s.density_scaling);
@@ -184,6 +187,7 @@ Simulation build_simulation(const SceneSpec& spec, BuildReport* report) {
       W.kn = w.kn; W.ks = w.ks; W.mu = w.friction;
       s.walls.push_back(W);
     }
+    if (spec.import && spec.import->box) add_box_walls(s, *spec.box_walls, vec(*spec.import->box));
   }
 
   add_contact_laws(s, spec);

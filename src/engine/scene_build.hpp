@@ -1,5 +1,5 @@
 // From the validated SceneSpec to the runtime Simulation: explicit balls, bonds and walls, or
-// the generated specimen of MODEL section 4 inside six box walls.
+// the generated specimen of MODEL section 4 or an imported packing inside six box walls.
 #pragma once
 #include <string>
 
@@ -24,7 +24,7 @@ struct BuildReport {
 // step or above an int64 count of steps.
 Simulation build_simulation(const SceneSpec& spec, BuildReport* report = nullptr);
 
-// True if the walls are the six box walls of [specimen], in the order x-, x+, y-, y+, z-, z+
+// True if the walls are the six box walls of a [specimen] or an [import] box, in the order x-, x+, y-, y+, z-, z+
 // (z+ is the top platen).
 bool has_box(const Scene& s);
 // Box edge lengths from the six box walls, m; zero if there is no box.

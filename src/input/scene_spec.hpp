@@ -117,6 +117,9 @@ struct ImportSpec {
   std::string bonds;  // path of bonds.csv, resolved the same way; empty: no bonds
   int material = -1;       // index into materials, of every imported ball
   int bond_material = -1;  // index into bond_materials, of every imported bond; -1 without bonds
+  // m, edge lengths of six box walls from the origin (as a [specimen]'s, with [walls]), which
+  // servo stages need; none: the scene's [[wall]] entries
+  std::optional<Array3> box;
 };
 
 enum class StageKind { free, isotropic, triaxial };

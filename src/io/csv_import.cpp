@@ -174,7 +174,7 @@ class CsvReader {
 
 }  // namespace
 
-std::vector<BallSpec> read_balls_csv(const std::string& path, int material) {
+std::vector<BallSpec> read_balls_csv(const std::string& path, int material, double max_overlap) {
   enum : std::size_t { X, Y, Z, R, AGG };
   CsvReader csv(path, {"x", "y", "z", "r", "agg"}, 4);
   std::vector<BallSpec> balls;
@@ -192,7 +192,7 @@ std::vector<BallSpec> read_balls_csv(const std::string& path, int material) {
   if (balls.empty())
     csv_fail(path, csv.line() + 1, "columns 'x', 'y', 'z', 'r'", "no balls after the header",
              "at least one ball");
-  if (const auto o = first_excess_overlap(balls, 0.1)) {
+  if (const auto o = first_excess_overlap(balls, max_overlap)) {
     const BallSpec& bi = balls[o->i];
     const BallSpec& bj = balls[o->j];
     char pct[32];
@@ -201,7 +201,7 @@ std::vector<BallSpec> read_balls_csv(const std::string& path, int material) {
     csv_fail(path, bj.line, "columns 'x', 'y', 'z', 'r'",
              "ball " + std::to_string(o->j) + " overlaps ball " + std::to_string(o->i) + " (line " +
                  std::to_string(bi.line) + ") by " + pct + " of the smaller radius",
-             "an overlap of at most 10% of the smaller radius");
+             "an overlap of at most " + short_text(100 * max_overlap) + "% of the smaller radius ([import] max_overlap)");
   }
   return balls;
 }

@@ -22,9 +22,10 @@ namespace crumble {
 
 // The balls of the CSV file at `path`, each with material index `material`, its agglomerate id
 // (-1 without an agg column) and its CSV line in BallSpec::line. Refuses, besides malformed
-// fields, an empty table and two balls overlapping by more than 10% of the smaller radius (the
-// scene reader's limit for [[ball]] entries).
-std::vector<BallSpec> read_balls_csv(const std::string& path, int material);
+// fields, an empty table and two balls overlapping by more than `max_overlap` of the smaller
+// radius (by default 10%, the scene reader's limit for [[ball]] entries; below 2, so that two
+// balls never share a centre).
+std::vector<BallSpec> read_balls_csv(const std::string& path, int material, double max_overlap = 0.1);
 
 // The bonds of the CSV file at `path` between `n_balls` balls, stored with i < j, each with
 // bond material index `material` and its CSV line. Refuses indices out of [0, n_balls), a

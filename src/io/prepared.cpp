@@ -91,6 +91,7 @@ std::vector<std::string> prepared_keys(const SceneSpec& spec, std::size_t last_s
     k.text("specimen.bond_material", spec.bond_materials[std::size_t(s->bond_material)].name);
     k.number("specimen.removed_fraction", s->removed_fraction);
   }
+  if (spec.import && spec.import->box) k.vec("import.box", *spec.import->box);
   if (const auto& w = spec.box_walls) {
     k.number("walls.kn", w->kn);
     k.number("walls.ks", w->ks);

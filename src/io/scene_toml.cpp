@@ -212,11 +212,27 @@ class SceneReader {
   void read_import(const Section& root) {
     const toml::table* t = root.sub_table("import");
     if (!t) return;
-    const Section s(*t, file_, {"balls", "bonds", "material", "bond_material"}, "import");
+    const Section s(*t, file_, {"balls", "bonds", "material", "bond_material", "box", "max_overlap"}, "import");
     ImportSpec im;
     im.material = s.lookup("material", spec_.materials, "material");
     im.balls = s.file_path("balls");
-    spec_.balls = read_balls_csv(im.balls, im.material);
+    // A fraction of the smaller radius: 10% by default; a packing of overlapping agglomerates,
+    // as [specimen] generates (up to about 125% of r), needs more; below 2, so no two balls
+    // share a centre.
+    constexpr Range kOverlap{0, 2, false, true};
+    spec_.balls = read_balls_csv(im.balls, im.material, s.number("max_overlap", kOverlap, 0.1));
+    if (s.find("box")) {
+      im.box = s.vec3("box", std::nullopt, kPositive);
+      if (const toml::node* n = root.find("wall"))
+        root.fail_at(*n, "wall", "[[wall]] given together with an [import] box, which makes its own six walls",
+                     "[walls] (kn, ks, friction of the six box walls) with the box");
+      for (const BallSpec& b : spec_.balls)
+        for (int a = 0; a < 3; ++a)
+          if (!(b.position[a] > 0.0 && b.position[a] < (*im.box)[a]))
+            s.fail_at(*s.find("box"), "box",
+                      "the ball of " + im.balls + " line " + std::to_string(b.line) + " has its centre outside the box",
+                      "edge lengths (m) of a box from the origin holding every ball's centre");
+    }
     if (const toml::node* n = s.find("bond_material"); n && !s.find("bonds"))
       s.fail_at(*n, "bond_material", "given without a bonds file", "only together with bonds");
     if (s.find("bonds")) {
@@ -273,6 +289,10 @@ class SceneReader {
       fail(root.at(), "specimen",
            "a generated [specimen] with contact = 'hertz_mindlin' (its box walls and servo stages use linear stiffnesses)",
            "[[ball]] entries or [import] with Hertz-Mindlin materials");
+    if (spec_.import && spec_.import->box)
+      fail(root.at(), "import.box",
+           "an [import] box with contact = 'hertz_mindlin' (its box walls and servo stages use linear stiffnesses)",
+           "[import] without box, with [[wall]] entries");
   }
 
   void read_walls(const Section& root) {
@@ -330,10 +350,16 @@ class SceneReader {
     const toml::table* t = root.sub_table("specimen");
     const toml::table* tw = root.sub_table("walls");
     if (!t) {
-      if (tw)
+      if (spec_.import && spec_.import->box) {
+        if (!tw)
+          fail(where(*root.find("import"), file_), "walls", "required key is missing: an [import] box needs [walls]",
+               "a [walls] table with kn, ks, friction");
+        read_box_walls(*tw);
+      } else if (tw) {
         root.fail_at(*root.find("walls"), "walls",
-                     "[walls] sets the six box walls of a [specimen], and there is none",
-                     "[walls] only together with [specimen]");
+                     "[walls] sets the six box walls of a [specimen] or an [import] box, and there is none",
+                     "[walls] only together with [specimen] or [import] box");
+      }
       return;
     }
     const Section s(*t, file_, {"box", "agglomerates", "void_ratio", "psd", "ball_material", "bond_material",
@@ -357,7 +383,11 @@ class SceneReader {
     if (!tw)
       fail(s.at(), "walls", "required key is missing: [specimen] needs [walls]",
            "a [walls] table with kn, ks, friction");
-    const Section w(*tw, file_, {"kn", "ks", "friction"}, "walls");
+    read_box_walls(*tw);
+  }
+
+  void read_box_walls(const toml::table& tw) {
+    const Section w(tw, file_, {"kn", "ks", "friction"}, "walls");
     spec_.box_walls = BoxWallsSpec{w.number("kn", kPositive), w.number("ks", kPositive),
                                    w.number("friction", kNonNegative)};
   }
@@ -422,9 +452,9 @@ class SceneReader {
         continue;
       }
       st.kind = kind == "isotropic" ? StageKind::isotropic : StageKind::triaxial;
-      if (!root.find("specimen"))
-        s.fail_at(*s.find("kind"), "kind", "a servo stage needs the six box walls of a [specimen]",
-                  "\"free\" for scenes with [[ball]] entries or [import]");
+      if (!spec_.box_walls)
+        s.fail_at(*s.find("kind"), "kind", "a servo stage needs the six box walls of a [specimen] or an [import] box",
+                  "\"free\" for scenes with [[ball]] entries or [import] without box");
       st.confining_stress = s.number("confining_stress", kPositive);
       st.friction = s.opt_number("friction", kNonNegative);
       st.intra_friction = s.opt_number("intra_friction", kNonNegative);

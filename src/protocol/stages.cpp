@@ -147,7 +147,7 @@ std::vector<StageResult> run_stages(Simulation& sim, const SceneSpec& spec, cons
     const StageSpec& st = spec.stages[p.stage];
     StageRunner run(sim, spec, hooks, st, p);
     if (st.kind != StageKind::free && !has_box(s))
-      throw StageFailure("stage '" + st.name + "' needs the six box walls of [specimen]");
+      throw StageFailure("stage '" + st.name + "' needs the six box walls of a [specimen] or an [import] box");
     // A stage taken up from a checkpoint continues where it was; a new one starts here.
     const bool fresh = !p.begun;
     if (fresh) run.begin();

@@ -308,6 +308,71 @@ TEST(Import, SceneLevelErrors) {
   EXPECT_EQ(read_scene(scene, {"import.balls=\"balls.csv\""}).balls.size(), 5u);
 }
 
+// The two agglomerates of kBalls moved by 10 mm along each axis, inside a 20 mm box.
+std::string shifted_balls() {
+  return "x,y,z,r,agg\n0.01,0.01,0.01,1.0e-3,0\n0.012,0.01,0.01,1.0e-3,0\n0.014,0.01,0.01,1.0e-3,0\n"
+         "0.01,0.015,0.01,1.5e-3,7\n0.013,0.015,0.01,1.5e-3,7\n";
+}
+
+// An [import] with `import_extra` lines after balls and material, `after` (walls, stages) last.
+std::string box_scene(const std::string& import_extra, const std::string& after) {
+  return "[[material]]\nname = \"glass\"\ndensity = 2600.0\nkn = 4.0e6\nks = 4.0e6\nfriction = 0.5\n"
+         "[import]\nballs = \"balls.csv\"\nmaterial = \"glass\"\n" + import_extra + after;
+}
+const std::string kBoxWalls = "[walls]\nkn = 4.0e6\nks = 4.0e6\nfriction = 0.0\n";
+const std::string kIsotropic =
+    "[[stage]]\nname = \"iso\"\nkind = \"isotropic\"\nconfining_stress = 1.0e5\n";
+
+TEST(Import, ABoxGivesSixWallsForServoStages) {
+  const TempDir d("box");
+  d.write("balls.csv", shifted_balls());
+  const std::string at = (d.path / "scene.toml").string() + ":";
+  const SceneSpec s = read_scene(d.write("scene.toml", box_scene("box = [0.02, 0.02, 0.02]\n", kBoxWalls + kIsotropic)));
+  ASSERT_TRUE(s.import && s.import->box);
+  EXPECT_EQ(*s.import->box, (Array3{0.02, 0.02, 0.02}));
+  ASSERT_TRUE(s.box_walls.has_value());
+  EXPECT_EQ(s.box_walls->kn, 4.0e6);
+  EXPECT_TRUE(s.walls.empty());
+  ASSERT_EQ(s.stages.size(), 1u);
+  EXPECT_EQ(s.stages[0].kind, StageKind::isotropic);
+
+  const int box_line = 10;  // the first line after material = "glass"
+  auto check = [&](const std::string& import_extra, const std::string& after, int line, const std::string& key,
+                   const std::vector<std::string>& also) {
+    SCOPED_TRACE(key + ": " + import_extra + after);
+    expect_error(d.write("scene.toml", box_scene(import_extra, after)), at + std::to_string(line) + ": key '" + key + "'",
+                 also);
+  };
+  // Ball 2 (line 4 of balls.csv) has x = 14 mm.
+  check("box = [0.0135, 0.02, 0.02]\n", kBoxWalls + kIsotropic, box_line, "import.box",
+        {(d.path / "balls.csv").string() + " line 4 has its centre outside the box"});
+  check("box = [0.02, 0.0, 0.02]\n", kBoxWalls + kIsotropic, box_line, "import.box", {"> 0"});
+  check("box = [0.02, 0.02, 0.02]\n", kIsotropic, 7, "walls", {"an [import] box needs [walls]"});
+  check("box = [0.02, 0.02, 0.02]\n",
+        kBoxWalls + "[[wall]]\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\nkn = 1.0\nks = 1.0\nfriction = 0.0\n" +
+            kIsotropic,
+        15, "wall", {"together with an [import] box"});
+  check("", kBoxWalls + kIsotropic, 10, "walls", {"only together with [specimen] or [import] box"});
+  check("", "[[wall]]\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\nkn = 1.0\nks = 1.0\nfriction = 0.0\n" + kIsotropic,
+        18, "stage.iso.kind", {"a servo stage needs the six box walls of a [specimen] or an [import] box"});
+}
+
+TEST(Import, MaxOverlapAdmitsOverlappingAgglomerates) {
+  const TempDir d("max_overlap");
+  // Two balls of 1 mm whose centres are 1.5 mm apart: an overlap of 50% of the radius.
+  d.write("balls.csv", "x,y,z,r\n0.0,0.0,0.0,1.0e-3\n1.5e-3,0.0,0.0,1.0e-3\n");
+  const std::string after = "[[wall]]\npoint = [0.0, 0.0, -2.0e-3]\nnormal = [0.0, 0.0, 1.0]\nkn = 1.0\nks = 1.0\n"
+                            "friction = 0.0\n[[stage]]\nname = \"s\"\nkind = \"free\"\nsteps = 10\n";
+  const std::string at = (d.path / "scene.toml").string() + ":";
+  expect_error(d.write("scene.toml", box_scene("", after)), (d.path / "balls.csv").string() + ":3:",
+               {"by 0.0005 m, 50% of the smaller radius", "at most 10% of the smaller radius ([import] max_overlap)"});
+  expect_error(d.write("scene.toml", box_scene("max_overlap = 0.4\n", after)), (d.path / "balls.csv").string() + ":3:",
+               {"at most 40% of the smaller radius"});
+  EXPECT_EQ(read_scene(d.write("scene.toml", box_scene("max_overlap = 0.5\n", after))).balls.size(), 2u);
+  expect_error(d.write("scene.toml", box_scene("max_overlap = 2.0\n", after)), at + "10: key 'import.max_overlap'",
+               {"[0, 2)"});
+}
+
 // A cubic lattice of k x k x k touching balls per agglomerate, agglomerates `gap` apart on a
 // line: bonds between lattice neighbours, 3 k^2 (k - 1) per agglomerate.
 void write_lattice(const TempDir& d, int n_agg, int k, double r) {
