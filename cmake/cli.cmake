@@ -7,7 +7,7 @@ endif()
 # The oracle: published cases for other codes and the judge of their results (above the engine).
 add_library(crumble_oracle STATIC src/oracle/oracle.cpp src/oracle/csv_table.cpp src/oracle/impact_cases.cpp
             src/oracle/paper_materials.cpp src/oracle/bonded_pair.cpp src/oracle/bond_cases.cpp
-            src/oracle/crush_cases.cpp src/oracle/impact_yade.cpp src/oracle/bond_yade.cpp)
+            src/oracle/crush_cases.cpp src/oracle/triaxial_cases.cpp src/oracle/impact_yade.cpp src/oracle/bond_yade.cpp)
 target_link_libraries(crumble_oracle PUBLIC crumble_core crumble_specimen)
 add_executable(crumble src/cli/main.cpp)
 # The commit the binary was configured from, recorded in summary.json.
@@ -42,6 +42,10 @@ if(CRUMBLE_TESTS)
   add_test(NAME oracle COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/test_oracle.sh $<TARGET_FILE:crumble>
            ${CMAKE_BINARY_DIR}/oracle-test ${PROJECT_SOURCE_DIR}/tests/cli/yade_standin.py
            ${PROJECT_SOURCE_DIR}/tools/oracle-yade.sh)
+  # The triaxial case: eight runs of a few minutes each, two at a time (one ctest of its own).
+  add_test(NAME oracle_triaxial COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/test_oracle_triaxial.sh $<TARGET_FILE:crumble>
+           ${CMAKE_BINARY_DIR}/oracle-triaxial-test)
+  set_tests_properties(oracle_triaxial PROPERTIES PROCESSORS 2 TIMEOUT 2400)
   # The spread behind the crush case's bands, one perturbed run and the two speeds: each within
   # the bands, and the perturbation moves the result (validation/oracle_spread.py).
   add_test(NAME oracle_spread COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/validation/oracle_spread.py

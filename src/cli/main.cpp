@@ -455,9 +455,15 @@ int cmd_oracle_export(const std::string& name, const std::string& dir, const std
     }
     std::filesystem::create_directories(folder);
     write_text(folder, "expected.json", oracle::expected_json(*c));
+    for (const auto& [file, text] : c->files) {
+      std::filesystem::create_directories(std::filesystem::path(folder + "/" + file).parent_path());
+      write_text(folder, file.c_str(), text);
+    }
     const char* file = peer == "lammps" ? "in.lammps" : peer == "yade" ? "case.py" : "scene.toml";
-    write_text(folder, file, peer == "lammps" ? c->lammps : peer == "yade" ? c->yade : c->scene);
-    std::printf("%-26s %s/%s\n", c->name.c_str(), folder.c_str(), file);
+    const std::string& text = peer == "lammps" ? c->lammps : peer == "yade" ? c->yade : c->scene;
+    // A case of several runs (its files hold a scene per run) has no scene of its own.
+    if (!text.empty()) write_text(folder, file, text);
+    std::printf("%-26s %s/%s\n", c->name.c_str(), folder.c_str(), text.empty() ? "" : file);
   }
   // A single case that the peer cannot express is an error; `all` exports what it can.
   return name != "all" && skipped > 0 ? 2 : 0;

@@ -81,15 +81,7 @@ struct Crush {
 // trace.csv: time, closure, force, bonds_broken, fragments (docs/ORACLE.md).
 Crush from_trace(const std::string& path) {
   const Table t = read_table(path);
-  const std::size_t cc = t.col("closure"), cf = t.col("force"), cb = t.col("bonds_broken"), cn = t.col("fragments");
-  Crush r;
-  for (const auto& row : t.rows) {
-    r.closure.push_back(row[cc]);
-    r.force.push_back(row[cf]);
-    r.broken.push_back(row[cb]);
-    r.fragments.push_back(row[cn]);
-  }
-  return r;
+  return {t.column("closure"), t.column("force"), t.column("bonds_broken"), t.column("fragments")};
 }
 
 // crumble's walls.csv and history.csv, a row each per output step: the closure from the

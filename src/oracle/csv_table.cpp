@@ -13,6 +13,14 @@ std::size_t Table::col(const std::string& name) const {
   return std::size_t(it - header.begin());
 }
 
+std::vector<double> Table::column(const std::string& name) const {
+  const std::size_t c = col(name);
+  std::vector<double> v;
+  v.reserve(rows.size());
+  for (const auto& row : rows) v.push_back(row[c]);
+  return v;
+}
+
 Table read_table(const std::string& path, bool allow_no_rows) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot read " + path);
@@ -44,6 +52,7 @@ Table read_table(const std::string& path, bool allow_no_rows) {
       }
     }
     t.rows.push_back(row);
+    t.fields.push_back(f);
   }
   if (t.rows.empty() && !allow_no_rows) throw std::runtime_error(path + " has no rows");
   return t;

@@ -10,9 +10,12 @@ namespace crumble::oracle {
 struct Table {
   std::vector<std::string> header;
   std::vector<std::vector<double>> rows;  // a field that is not a number (a stage name, a mode) is NaN
+  std::vector<std::vector<std::string>> fields;  // each row's fields as written (the stage names)
   std::string path;
   // The index of the column; throws naming the file when it has none of that name.
   std::size_t col(const std::string& name) const;
+  // The column of that name, a value per row; throws as col does.
+  std::vector<double> column(const std::string& name) const;
 };
 
 // Throws std::runtime_error naming the file when it cannot be read, is empty or has no rows,

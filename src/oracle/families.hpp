@@ -13,5 +13,7 @@ std::vector<Case> impact_cases();
 std::vector<Case> bond_cases();
 // One agglomerate crushed between two platens (crush_cases.cpp).
 std::vector<Case> crush_cases();
+// The default scene's triaxial test on its written-out specimen (triaxial_cases.cpp).
+std::vector<Case> triaxial_cases();
 
 }  // namespace crumble::oracle

@@ -14,7 +14,7 @@ namespace {
 
 std::vector<Case> make_cases() {
   std::vector<Case> v;
-  for (std::vector<Case> (*family)() : {impact_cases, bond_cases, crush_cases})
+  for (std::vector<Case> (*family)() : {impact_cases, bond_cases, crush_cases, triaxial_cases})
     for (Case& c : family()) v.push_back(std::move(c));
   return v;
 }

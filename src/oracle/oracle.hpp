@@ -48,13 +48,14 @@ using Observer = Observed (*)(const Case& c, const std::string& dir);
 
 struct Case {
   std::string name, summary;
-  std::string family;                 // impact, bond, crush
-  std::string scene;                  // scene.toml: the case for crumble
+  std::string family;                 // impact, bond, crush, triaxial
+  std::string scene;                  // scene.toml: the case for crumble; empty where `files` hold a scene per run
   std::string lammps;                 // in.lammps; empty where lammps_cannot says why
   std::vector<Quantity> quantities;
   std::string results;                // expected.json's "results": the trace.csv layout, in words
   std::string lammps_cannot;          // empty: Debian 12's LAMMPS can run it; else why not
   std::string yade;                   // case.py; empty where yade_cannot says why
+  std::vector<std::pair<std::string, std::string>> files;  // (name, text) written beside every export: the packing
   std::string yade_cannot;            // empty: YADE 2023.02a can run it (impact_yade.hpp, bond_yade.hpp); else why not
   Observer observer = nullptr;
   std::optional<Impact> impact;       // the impact family's parameters

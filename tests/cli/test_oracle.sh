@@ -29,6 +29,8 @@ yade_cases=$(awk 'NR > 1 && $4 == "yes" { print $1 }' "$work/list")
 "$crumble" oracle export all "$work/crumble" > "$work/export.log" || fail "export --for crumble failed"
 cases=$(sed -n '2,$s/ .*//p' "$work/list")
 for c in $cases; do
+  # The triaxial case is eight runs of a few minutes each: tests/cli/test_oracle_triaxial.sh runs it.
+  [ "$c" = triaxial_small ] && continue
   [ -f "$work/crumble/$c/scene.toml" ] && [ -f "$work/crumble/$c/expected.json" ] || fail "$c: scene.toml or expected.json not written"
   (cd "$work/crumble/$c" && "$crumble" run scene.toml --out out > run.log 2>&1) || fail "$c: crumble run failed"
   "$crumble" oracle judge "$c" "$work/crumble/$c" > "$work/crumble/$c/judge.log"; code=$?
