@@ -217,7 +217,7 @@ class SceneReader {
     im.material = s.lookup("material", spec_.materials, "material");
     im.balls = s.file_path("balls");
     // A fraction of the smaller radius: 10% by default; a packing of overlapping agglomerates,
-    // as [specimen] generates (up to about 125% of r), needs more; below 2, so no two balls
+    // as [specimen] generates (up to 1.9 r in the oracle's triaxial specimens), needs more; below 2, so no two balls
     // share a centre.
     constexpr Range kOverlap{0, 2, false, true};
     spec_.balls = read_balls_csv(im.balls, im.material, s.number("max_overlap", kOverlap, 0.1));

@@ -357,6 +357,19 @@ TEST(Import, ABoxGivesSixWallsForServoStages) {
         18, "stage.iso.kind", {"a servo stage needs the six box walls of a [specimen] or an [import] box"});
 }
 
+TEST(Import, ABoxIsRefusedWithHertzMindlin) {
+  // The box walls and the servo stages use linear stiffnesses, as for a [specimen].
+  const TempDir d("box_hertz");
+  d.write("balls.csv", shifted_balls());
+  const std::string scene = d.write(
+      "scene.toml",
+      "[run]\ndt = 1e-7\n[[material]]\nname = \"glass\"\ndensity = 2600.0\ncontact = \"hertz_mindlin\"\n"
+      "young_modulus = 7e10\npoisson_ratio = 0.25\nfriction = 0.5\n[import]\nballs = \"balls.csv\"\n"
+      "material = \"glass\"\nbox = [0.02, 0.02, 0.02]\n" + kBoxWalls + kIsotropic);
+  expect_error(scene, (d.path / "scene.toml").string() + ":1: key 'import.box'",
+               {"with contact = 'hertz_mindlin'", "[import] without box"});
+}
+
 TEST(Import, MaxOverlapAdmitsOverlappingAgglomerates) {
   const TempDir d("max_overlap");
   // Two balls of 1 mm whose centres are 1.5 mm apart: an overlap of 50% of the radius.
