@@ -34,10 +34,6 @@ const char* kMapping = R"py(#
 # values and stops with an error, writing no trace.csv, if they differ.
 )py";
 
-std::string vec_text(const std::array<double, 3>& v) {
-  return "(" + exact_text(v[0]) + ", " + exact_text(v[1]) + ", " + exact_text(v[2]) + ")";
-}
-
 }  // namespace
 
 std::string bond_yade_script(const std::string& comment, const PairDrive& d, const std::string& drive,
@@ -52,9 +48,9 @@ std::string bond_yade_script(const std::string& comment, const PairDrive& d, con
     << "KS_BAR = " << exact_text(m.ks_bar) << "  # N/m^3, shear\n"
     << "SIGMA_C = " << exact_text(m.sigma_c) << "  # Pa, tensile strength\n"
     << "TAU_C = " << exact_text(m.tau_c) << "  # Pa, shear strength\n"
-    << "V1 = " << vec_text(d.v1) << "  # m/s, ball 1's velocity (ball 0 does not translate)\n"
-    << "W0 = " << vec_text(d.w0) << "  # rad/s, ball 0's spin\n"
-    << "W1 = " << vec_text(d.w1) << "  # rad/s, ball 1's spin\n"
+    << "V1 = " << exact_vector_text(d.v1[0], d.v1[1], d.v1[2]) << "  # m/s, ball 1's velocity (ball 0 does not translate)\n"
+    << "W0 = " << exact_vector_text(d.w0[0], d.w0[1], d.w0[2]) << "  # rad/s, ball 0's spin\n"
+    << "W1 = " << exact_vector_text(d.w1[0], d.w1[1], d.w1[2]) << "  # rad/s, ball 1's spin\n"
     << "DT = " << exact_text(kPairDt) << "  # s\n"
     << "STEPS = " << steps << "\n\n"
     << R"py(RB = LAMBDA * R
