@@ -174,7 +174,9 @@ state() {  # completed | prepared | running | stopped (<why>) | waiting | missin
   local name=$1
   if finished "$name"; then [[ $name == prep_* ]] && echo prepared || echo completed
   elif busy "$name"; then echo running
-  elif [[ -f $OUT/$name/checkpoint.bin ]]; then echo "stopped ($(status_of "$name" || true); continues from its checkpoint)"
+  elif [[ -f $OUT/$name/checkpoint.bin ]]; then
+    local why; why=$(status_of "$name" || true)
+    echo "stopped (${why:-killed before its summary was written}; continues from its checkpoint)"
   elif [[ -d $OUT/$name ]]; then echo "stopped before its first checkpoint (rerun from the start)"
   elif [[ $name != prep_* ]] && ! finished "prep_s$(awk '{print $2}' <<< "$JOB")"; then echo "waiting for its preparation"
   else echo missing; fi
