@@ -6,3 +6,6 @@ add_test(NAME collect_matrix
 add_test(NAME sensitivity_report
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/validation/test_sensitivity_report.py
                  ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/sensitivity-report-test)
+add_test(NAME size_report
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/validation/test_size_report.py
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/size-report-test)

@@ -8,7 +8,9 @@ SIZE_RUNS_DIR holds n<N>_seed<S> folders (validation/size_study.sh); FULL_CASE_D
 specimen's case (a validation/run_matrix.sh case folder, or its copy under validation/paper_matrix).
 Completed runs are copied to OUT/<run>/ (summary.json, psd.csv, history.csv.gz, breaks.csv.gz);
 OUT/README.md gets the criterion, a table and OUT/size_curves.png (q, eps_v and B_b against axial
-strain, each size's seeds as a band around their mean).
+strain, each size's seeds as a band around their mean). The table also gives what each size
+brings to shearing: the share of its bonds broken in the preparation, and of them in its first
+history row (the first 1,000 steps: the overlaps of the generated agglomerates pushing apart).
 
 The criterion, fixed before any size was compared: a size "stays within 10%" of the full
 specimen when, for each of q (its running mean over +-0.25% axial strain), eps_v and B_b, the
@@ -60,6 +62,26 @@ def judge(size_runs, full):
         peaks = [float(np.max(report.smooth(r, "q"))) for r in runs]
         out[n] = (len(runs), worst, float(np.mean(peaks)), float(np.max(peaks) - np.min(peaks)))
     return out
+
+
+def prep_breaks(run):
+    """(% of the bonds broken in the isotropic stage, % broken by its first history row)."""
+    stage = run.stage("isotropic") or {}
+    total = stage.get("bonds_intact_at_start")
+    iso = [k for k, st in enumerate(run.stages) if st == "isotropic"]
+    if not total or not iso:
+        return float("nan"), float("nan")
+    first = total - run.all["bonds_intact"][iso[0]]
+    return 100.0 * stage["bonds_broken"] / total, 100.0 * first / total
+
+
+def prep_cells(runs):
+    """The two prep_breaks shares as table cells: the seeds' mean, and their range with several."""
+    cells = []
+    for values in zip(*(prep_breaks(r) for r in runs)):
+        lo, hi = min(values), max(values)
+        cells.append(f"{np.mean(values):.2f}%" + (f" ({lo:.2f}-{hi:.2f}%)" if len(values) > 1 else ""))
+    return cells
 
 
 def plot(size_runs, full, path):
@@ -115,15 +137,24 @@ def main(argv=None):
              f"Made by `validation/size_report.py` from the runs of `validation/size_study.sh` and the full "
              f"specimen's case `{os.path.basename(os.path.normpath(a.full_case))}` (peak q {full_peak / 1e3:.0f} kPa).", "",
              "| agglomerates | seeds | peak q (kPa), seed mean | peak q spread over seeds (kPa) | worst q deviation | "
-             "worst eps_v deviation | worst B_b deviation | within 10% |", "|---|---|---|---|---|---|---|---|"]
+             "worst eps_v deviation | worst B_b deviation | within 10% | bonds broken in preparation | "
+             "of them by the first history row |", "|---|---|---|---|---|---|---|---|---|---|"]
     smallest = None
     for n, (count, worst, peak, spread) in verdicts.items():
         ok = all(v <= TOLERANCE for v in worst.values())
         if ok and smallest is None:
             smallest = n
         lines.append(f"| {n} | {count} | {peak / 1e3:.0f} | {spread / 1e3:.0f} | " + " | ".join(
-            f"{100 * worst[c]:.1f}%" for c, _, _ in COLUMNS) + f" | {'yes' if ok else 'no'} |")
+            f"{100 * worst[c]:.1f}%" for c, _, _ in COLUMNS) + f" | {'yes' if ok else 'no'} | "
+            + " | ".join(prep_cells(size_runs[n])) + " |")
+    lines.append(f"| {FULL} (full) | 1 | {full_peak / 1e3:.0f} | - | - | - | - | - | " + " | ".join(prep_cells([full])) + " |")
     lines += ["", f"Smallest size within 10%: {smallest if smallest else 'none of those run'}.", "",
+              "A smaller cube at the same void ratio starts further from the full specimen than its "
+              "shearing shows: its exo-spheres cannot use the layer next to the rigid walls, so the "
+              "generated agglomerates overlap more and push apart at the first steps, breaking bonds "
+              "before any load (the last two columns). `crumble check scenes/paper_triaxial.toml --set "
+              "specimen.agglomerates=N --set 'specimen.box=[E, E, E]'` (E as size_study.sh gives it) "
+              "prints the exo-spheres' mean and largest overlap for each size.", "",
               "![size curves](size_curves.png)", ""]
     with open(os.path.join(a.out, "README.md"), "w") as f:
         f.write("\n".join(lines))

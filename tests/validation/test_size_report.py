@@ -1,0 +1,85 @@
+#!/usr/bin/python3
+"""validation/size_report.py on size runs made from a committed case of validation/small_matrix
+(s400e3_mu0.4), which also stands in for the full specimen: two seeds identical to it deviate by
+0.0% and are within 10%, so theirs is the smallest size; a size whose q is 20% higher in every
+shear row is out on q alone; bonds broken in the preparation are given as a share of the bonds,
+and of them those gone by the first history row; a tagged folder (size_study.sh --tag) is left out.
+
+    test_size_report.py SOURCE_DIR WORK_DIR
+"""
+import csv
+import gzip
+import io
+import json
+import os
+import shutil
+import sys
+
+src, work = sys.argv[1], sys.argv[2]
+sys.path.insert(0, os.path.join(src, "validation"))
+import size_report  # noqa: E402
+
+
+def fail(message):
+    print("FAIL:", message)
+    sys.exit(1)
+
+
+shutil.rmtree(work, ignore_errors=True)
+case = os.path.join(src, "validation", "small_matrix", "s400e3_mu0.4")
+runs, out = os.path.join(work, "runs"), os.path.join(work, "out")
+
+
+def size_run(name, q_factor=1.0, broken=0, broken_first=0):
+    """RUNS/<name>: the committed case, its shear rows' q times q_factor; with broken > 0 the
+    isotropic stage lost that many bonds, broken_first of them by its first history row."""
+    folder = os.path.join(runs, name)
+    os.makedirs(folder)
+    shutil.copyfile(os.path.join(case, "psd.csv"), os.path.join(folder, "psd.csv"))
+    with open(os.path.join(case, "summary.json")) as f:
+        summary = json.load(f)
+    summary["stages"][0]["bonds_broken"] = broken
+    with open(os.path.join(folder, "summary.json"), "w") as f:
+        json.dump(summary, f)
+    with gzip.open(os.path.join(case, "breaks.csv.gz"), "rb") as i, open(os.path.join(folder, "breaks.csv"), "wb") as o:
+        shutil.copyfileobj(i, o)
+    with gzip.open(os.path.join(case, "history.csv.gz"), "rt", newline="") as f:
+        rows = list(csv.reader(f))
+    q, stage, intact = rows[0].index("q"), rows[0].index("stage"), rows[0].index("bonds_intact")
+    first = next(r for r in rows[1:] if r[stage] == "isotropic")
+    first[intact] = str(int(first[intact]) - broken_first)
+    for r in rows[1:]:
+        if r[stage] == "shear":
+            r[q] = repr(float(r[q]) * q_factor)
+    text = io.StringIO()
+    csv.writer(text, lineterminator="\n").writerows(rows)
+    with open(os.path.join(folder, "history.csv"), "w") as f:
+        f.write(text.getvalue())
+
+
+bonds = json.load(open(os.path.join(case, "summary.json")))["stages"][0]["bonds_intact_at_start"]
+size_run("n40_seed1")
+size_run("n40_seed2", broken=bonds // 10, broken_first=bonds // 20)  # 10% and 5% (7238 bonds: 723, 361)
+size_run("n140_seed1", q_factor=1.2)
+size_run("n40_seed3_cap1.0", q_factor=2.0)
+size_report.main([runs, case, "--out", out])
+
+with open(os.path.join(out, "README.md")) as f:
+    text = f.read()
+rows = {line.split("|")[1].strip(): [c.strip() for c in line.split("|")[2:-1]]
+        for line in text.splitlines() if line.startswith("| ") and not line.startswith("| agglomerates")}
+if sorted(rows) != ["140", "40", "562 (full)"]:
+    fail(f"rows {sorted(rows)}: the tagged run or a size is misplaced")
+seeds, _, _, q_dev, v_dev, b_dev, within, prep, first = rows["40"]
+if seeds != "2" or (q_dev, v_dev, b_dev, within) != ("0.0%", "0.0%", "0.0%", "yes"):
+    fail(f"identical seeds: {rows['40']}")
+share, share_first = 100 * (bonds // 10) / bonds / 2, 100 * (bonds // 20) / bonds / 2  # means over 2 seeds
+if prep != f"{share:.2f}% (0.00-{2 * share:.2f}%)" or first != f"{share_first:.2f}% (0.00-{2 * share_first:.2f}%)":
+    fail(f"bonds broken in preparation: {prep}, {first}")
+q_dev, v_dev, b_dev, within = rows["140"][3:7]
+# 20% higher q everywhere: off by 20% of q where q is largest, less where the grid misses it.
+if not (10.0 < float(q_dev.rstrip("%")) <= 20.0) or (v_dev, b_dev, within) != ("0.0%", "0.0%", "no"):
+    fail(f"q 20% higher: {rows['140']}")
+if "Smallest size within 10%: 40." not in text:
+    fail("the smallest size within 10% is not 40")
+print("size_report: identical seeds within 10%, q +20% out on q alone, bonds broken in preparation shared out, tags left out")
