@@ -9,3 +9,6 @@ add_test(NAME sensitivity_report
 add_test(NAME size_report
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/validation/test_size_report.py
                  ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/size-report-test)
+add_test(NAME prep_speed_report
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/validation/test_prep_speed_report.py
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/prep-speed-report-test)

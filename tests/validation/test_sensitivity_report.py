@@ -10,7 +10,6 @@ the void ratio after preparation.
 """
 import csv
 import gzip
-import io
 import math
 import os
 import shutil
@@ -19,6 +18,8 @@ import tomllib
 
 src, work = sys.argv[1], sys.argv[2]
 sys.path.insert(0, os.path.join(src, "validation"))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import case_copies  # noqa: E402
 import sensitivity_report  # noqa: E402
 
 
@@ -35,22 +36,7 @@ sens, out = os.path.join(work, "sens"), os.path.join(work, "out")
 
 def reading(name, case_name, q_factor):
     """SENS/<name>/<case_name>: the committed case, its shear rows' q times q_factor."""
-    folder = os.path.join(sens, name, case_name)
-    os.makedirs(folder)
-    for f in ("summary.json", "inputs.txt", "psd.csv"):
-        shutil.copyfile(os.path.join(matrix, case, f), os.path.join(folder, f))
-    with gzip.open(os.path.join(matrix, case, "breaks.csv.gz"), "rb") as i, open(os.path.join(folder, "breaks.csv"), "wb") as o:
-        shutil.copyfileobj(i, o)
-    with gzip.open(os.path.join(matrix, case, "history.csv.gz"), "rt", newline="") as f:
-        rows = list(csv.reader(f))
-    q, stage = rows[0].index("q"), rows[0].index("stage")
-    for r in rows[1:]:
-        if r[stage] == "shear":
-            r[q] = repr(float(r[q]) * q_factor)
-    text = io.StringIO()
-    csv.writer(text, lineterminator="\n").writerows(rows)
-    with open(os.path.join(folder, "history.csv"), "w") as f:
-        f.write(text.getvalue())
+    case_copies.copy_case(os.path.join(matrix, case), os.path.join(sens, name, case_name), q_factor)
 
 
 reading("same", case, 1.0)

@@ -7,9 +7,6 @@ and of them those gone by the first history row; a tagged folder (size_study.sh 
 
     test_size_report.py SOURCE_DIR WORK_DIR
 """
-import csv
-import gzip
-import io
 import json
 import os
 import shutil
@@ -17,6 +14,8 @@ import sys
 
 src, work = sys.argv[1], sys.argv[2]
 sys.path.insert(0, os.path.join(src, "validation"))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import case_copies  # noqa: E402
 import size_report  # noqa: E402
 
 
@@ -31,30 +30,7 @@ runs, out = os.path.join(work, "runs"), os.path.join(work, "out")
 
 
 def size_run(name, q_factor=1.0, broken=0, broken_first=0):
-    """RUNS/<name>: the committed case, its shear rows' q times q_factor; with broken > 0 the
-    isotropic stage lost that many bonds, broken_first of them by its first history row."""
-    folder = os.path.join(runs, name)
-    os.makedirs(folder)
-    shutil.copyfile(os.path.join(case, "psd.csv"), os.path.join(folder, "psd.csv"))
-    with open(os.path.join(case, "summary.json")) as f:
-        summary = json.load(f)
-    summary["stages"][0]["bonds_broken"] = broken
-    with open(os.path.join(folder, "summary.json"), "w") as f:
-        json.dump(summary, f)
-    with gzip.open(os.path.join(case, "breaks.csv.gz"), "rb") as i, open(os.path.join(folder, "breaks.csv"), "wb") as o:
-        shutil.copyfileobj(i, o)
-    with gzip.open(os.path.join(case, "history.csv.gz"), "rt", newline="") as f:
-        rows = list(csv.reader(f))
-    q, stage, intact = rows[0].index("q"), rows[0].index("stage"), rows[0].index("bonds_intact")
-    first = next(r for r in rows[1:] if r[stage] == "isotropic")
-    first[intact] = str(int(first[intact]) - broken_first)
-    for r in rows[1:]:
-        if r[stage] == "shear":
-            r[q] = repr(float(r[q]) * q_factor)
-    text = io.StringIO()
-    csv.writer(text, lineterminator="\n").writerows(rows)
-    with open(os.path.join(folder, "history.csv"), "w") as f:
-        f.write(text.getvalue())
+    case_copies.copy_case(case, os.path.join(runs, name), q_factor, broken, broken_first)
 
 
 bonds = json.load(open(os.path.join(case, "summary.json")))["stages"][0]["bonds_intact_at_start"]
