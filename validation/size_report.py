@@ -2,7 +2,8 @@
 """How large must a specimen be? Compares the paper's case (400 kPa, mu 0.4) on smaller cubes
 (validation/size_study.sh) with the full 562-agglomerate specimen.
 
-    /usr/bin/python3 validation/size_report.py SIZE_RUNS_DIR FULL_CASE_DIR [--out validation/size_study]
+    /usr/bin/python3 validation/size_report.py SIZE_RUNS_DIR FULL_CASE_DIR [--golden CASE_DIR]
+        [--out validation/size_study]
 
 SIZE_RUNS_DIR holds n<N>_seed<S> folders (validation/size_study.sh); FULL_CASE_DIR is the full
 specimen's case (a validation/run_matrix.sh case folder, or its copy under validation/paper_matrix).
@@ -11,6 +12,8 @@ OUT/README.md gets the criterion, a table and OUT/size_curves.png (q, eps_v and 
 strain, each size's seeds as a band around their mean). The table also gives what each size
 brings to shearing: the share of its bonds broken in the preparation, and of them in its first
 history row (the first 1,000 steps: the overlaps of the generated agglomerates pushing apart).
+--golden adds a row for the case of another scene judged the same way, the golden runs' scene
+(validation/small_matrix/s400e3_mu0.4: scenes/small_triaxial.toml, sheared to 10%).
 
 The criterion, fixed before any size was compared: a size "stays within 10%" of the full
 specimen when, for each of q (its running mean over +-0.25% axial strain), eps_v and B_b, the
@@ -110,6 +113,7 @@ def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("size_runs")
     p.add_argument("full_case")
+    p.add_argument("--golden")
     p.add_argument("--out", default=os.path.join(report.REPO, "validation", "size_study"))
     a = p.parse_args(argv)
     os.makedirs(a.out, exist_ok=True)
@@ -147,6 +151,16 @@ def main(argv=None):
         lines.append(f"| {n} | {count} | {peak / 1e3:.0f} | {spread / 1e3:.0f} | " + " | ".join(
             f"{100 * worst[c]:.1f}%" for c, _, _ in COLUMNS) + f" | {'yes' if ok else 'no'} | "
             + " | ".join(prep_cells(size_runs[n])) + " |")
+    if a.golden:
+        golden = report.Run(os.path.abspath(a.golden), 0.4, 400e3, True, {})
+        if not golden.completed:
+            p.error(f"{a.golden} is not a completed case")
+        _, worst, peak, _ = judge({0: [golden]}, full)[0]
+        reach = min(report.end(golden, "axial_strain"), report.end(full, "axial_strain"))
+        lines.append(f"| golden: {report.agglomerates(golden.scene)} in `{golden.scene}`, to {100 * reach:.0f}% | 1 | "
+                     f"{peak / 1e3:.0f} | - | " + " | ".join(f"{100 * worst[c]:.1f}%" for c, _, _ in COLUMNS)
+                     + f" | {'yes' if all(v <= TOLERANCE for v in worst.values()) else 'no'} | "
+                     + " | ".join(prep_cells([golden])) + " |")
     lines.append(f"| {FULL} (full) | 1 | {full_peak / 1e3:.0f} | - | - | - | - | - | " + " | ".join(prep_cells([full])) + " |")
     lines += ["", f"Smallest size within 10%: {smallest if smallest else 'none of those run'}.", "",
               "A smaller cube at the same void ratio starts further from the full specimen than its "

@@ -2,7 +2,7 @@
 """validation/size_report.py on size runs made from a committed case of validation/small_matrix
 (s400e3_mu0.4), which also stands in for the full specimen: two seeds identical to it deviate by
 0.0% and are within 10%, so theirs is the smallest size; a size whose q is 20% higher in every
-shear row is out on q alone; bonds broken in the preparation are given as a share of the bonds,
+shear row is out on q alone; a --golden case judged like a size; bonds broken in the preparation are given as a share of the bonds,
 and of them those gone by the first history row; a tagged folder (size_study.sh --tag) is left out.
 
     test_size_report.py SOURCE_DIR WORK_DIR
@@ -38,12 +38,15 @@ size_run("n40_seed1")
 size_run("n40_seed2", broken=bonds // 10, broken_first=bonds // 20)  # 10% and 5% (7238 bonds: 723, 361)
 size_run("n140_seed1", q_factor=1.2)
 size_run("n40_seed3_cap1.0", q_factor=2.0)
-size_report.main([runs, case, "--out", out])
+size_report.main([runs, case, "--golden", case, "--out", out])
 
 with open(os.path.join(out, "README.md")) as f:
     text = f.read()
 rows = {line.split("|")[1].strip(): [c.strip() for c in line.split("|")[2:-1]]
         for line in text.splitlines() if line.startswith("| ") and not line.startswith("| agglomerates")}
+golden = rows.pop("golden: 40 in `scenes/small_triaxial.toml`, to 10%", None)
+if golden is None or golden[3:7] != ["0.0%", "0.0%", "0.0%", "yes"]:
+    fail(f"the golden case, the full one itself, is not a row with no deviation: {golden}")
 if sorted(rows) != ["140", "40", "562 (full)"]:
     fail(f"rows {sorted(rows)}: the tagged run or a size is misplaced")
 seeds, _, _, q_dev, v_dev, b_dev, within, prep, first = rows["40"]
