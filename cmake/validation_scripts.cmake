@@ -12,3 +12,6 @@ add_test(NAME size_report
 add_test(NAME prep_speed_report
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/validation/test_prep_speed_report.py
                  ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/prep-speed-report-test)
+add_test(NAME report_include
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/validation/test_report_include.py
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/report-include-test)

@@ -2,14 +2,16 @@
 """validation/REPORT.md from crumble run folders: the paper's figures and its 12 claims.
 
     /usr/bin/python3 validation/report.py RUNS_DIR [--out validation/REPORT.md]
-        [--figures-dir validation/figures] [--scene-of RUN=SCENE ...]
+        [--figures-dir validation/figures] [--scene-of RUN=SCENE ...] [--include TITLE=README ...]
 
 Run folders in RUNS_DIR: s<stress>_mu<mu>[_uncrushable] (validation/run_matrix.sh) and
 small_mu<mu> (the earlier sweep of scenes/small_triaxial.toml). A run counts when its
 summary.json says "status": "completed"; any other folder with a history.csv is listed as in
 progress. Every number in the report is computed here from history.csv, psd.csv, summary.json,
 the logs and the scene files; the criteria of the claims are fixed in CLAIMS below.
---scene-of names the scene of an unfinished run whose log does not say it yet.
+--scene-of names the scene of an unfinished run whose log does not say it yet. --include adds
+another report's README (the sensitivity readings', the size study's) as a section TITLE, its
+links made relative to the report.
 Needs Debian's python3-numpy and python3-matplotlib (viz/figures.py draws the figures).
 """
 import argparse
@@ -696,13 +698,34 @@ METHOD = """\
 """
 
 
+def included(title, path, rel):
+    """Section TITLE holding the README at path without its title line: its headings one level
+    down, its relative links and images pointed at the same files from the report (rel)."""
+    with open(path) as f:
+        lines = f.read().rstrip().split("\n")
+    if lines and lines[0].startswith("# "):
+        lines = lines[1:]
+    here = os.path.dirname(os.path.abspath(path))
+    link = re.compile(r"(\]\()([^)\s:#]+)(\))")
+    out = [f"## {title}\n", f"From [{rel(path)}]({rel(path)}).", ""]
+    for line in lines:
+        if line.startswith("#"):
+            line = "#" + line
+        out.append(link.sub(lambda m: m[1] + rel(os.path.join(here, m[2])) + m[3], line))
+    return out + [""]
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("runs_dir")
     p.add_argument("--out", default=os.path.join(REPO, "validation", "REPORT.md"))
     p.add_argument("--figures-dir", default=os.path.join(REPO, "validation", "figures"))
     p.add_argument("--scene-of", action="append", default=[], metavar="RUN=SCENE")
+    p.add_argument("--include", action="append", default=[], metavar="TITLE=README")
     a = p.parse_args(argv)
+    for x in a.include:
+        if "=" not in x or not os.path.isfile(x.split("=", 1)[1]):
+            p.error(f"--include takes TITLE=README with README an existing file, got '{x}'")
     scene_of = dict(x.split("=", 1) for x in a.scene_of)
     runs = find_runs(a.runs_dir, scene_of)
     if not runs:
@@ -742,6 +765,8 @@ def main(argv=None):
     out += summary + ["", "## Runs and run times\n",
                       "Wall-clock seconds from `summary.json`; runs made while other processes shared the CPU are "
                       "slower than alone.\n", *run_times(runs), ""]
+    for x in a.include:
+        body += included(*x.split("=", 1), rel)
     out += body + ["## Method\n", METHOD.format(smooth=pct(SMOOTH)), "## Analytic cases\n",
                    f"The analytic validation cases (contacts, integration, energy, the parallel bond, the "
                    f"cantilever, the protocol) and their tables: [validation/README.md]"
