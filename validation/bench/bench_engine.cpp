@@ -150,12 +150,19 @@ Simulation dense_pack(int n, double press_fraction) {
   return sim;
 }
 
+// The scene's size and its contacts, with those between balls of one agglomerate apart: the
+// contact pass's share of pairs the bond pass also steps (bonded neighbours touch).
 void describe(const Simulation& sim) {
-  std::size_t active = 0;
-  for (const Pair& p : sim.scene.pairs) active += p.state.active;
-  std::printf("balls %zu, bonds %zu, dt %.3g s: %zu contacts (%.2f per ball), %zu candidate pairs\n",
+  std::size_t active = 0, active_inside = 0, inside = 0;
+  for (const Pair& p : sim.scene.pairs) {
+    active += p.state.active;
+    active_inside += p.state.active && p.same_agglomerate;
+    inside += p.same_agglomerate;
+  }
+  std::printf("balls %zu, bonds %zu, dt %.3g s: %zu contacts (%.2f per ball, %zu inside one agglomerate), "
+              "%zu candidate pairs (%zu inside one agglomerate)\n",
               sim.scene.size(), sim.scene.bonds.size(), sim.scene.dt, active,
-              2.0 * double(active) / double(sim.scene.size()), sim.scene.pairs.size());
+              2.0 * double(active) / double(sim.scene.size()), active_inside, sim.scene.pairs.size(), inside);
 }
 
 // Flops per ns of CPU time reached by 6 independent chains of two-wide adds and 6 of
