@@ -15,3 +15,6 @@ add_test(NAME prep_speed_report
 add_test(NAME report_include
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/validation/test_report_include.py
                  ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/report-include-test)
+add_test(NAME sensitivity_defaults
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/validation/test_sensitivity_defaults.py
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/sensitivity-defaults-test)

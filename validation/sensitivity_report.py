@@ -24,6 +24,15 @@ claim 3, a case softens when its running-mean q at 10% is below 90% of its peak,
 has hardening at mu 0.2 and 0.4, softening at 0.6 and 0.8; claim 4, eps_v peaks above zero at an
 axial strain within 1-3% and falls after it. A reading reproduces a claim when every one of its
 cases does.
+
+The defaults of scenes/paper_triaxial.toml follow from the readings by a rule written after the
+first reading's result (intra_0.5) and before any other's: the default stays the paper's text
+read literally (0.05 m/s per platen, one friction mu for every contact in shearing, local
+damping 0.7, the preparation at friction 0.01) unless a reading, sheared at both frictions of
+sensitivity.sh (0.4 and 0.8), reproduces claims 3 and 4 where the matrix does not and keeps the
+friction trends the matrix shows at those two frictions (peak q and B_b at 10% rising with mu,
+eps_v at 10% falling); such a reading replaces the default it varies. A reading that reproduces
+one of the two claims is reported, and changes nothing.
 """
 import argparse
 import os
@@ -36,6 +45,7 @@ import collect_matrix  # noqa: E402
 import report  # noqa: E402
 
 TO = 0.10  # axial strain the readings shear to
+FRICTIONS = (0.4, 0.8)  # the frictions sensitivity.sh shears each reading at
 
 
 # (label, kind): kind "rel" changes are relative to the matrix's value, "pp" in percentage points.
@@ -83,6 +93,39 @@ def verdicts(cases):
             f"claim 4 {'reproduced' if c4 else 'not reproduced'}")
 
 
+def reproduces_3_4(cases):
+    return all(c3 and c4 for _, c3, c4 in (claims_3_4(r) for r in cases))
+
+
+def keeps_trends(cases):
+    """Peak q and B_b at 10% rise with mu, eps_v at 10% falls (more dilation), over the cases."""
+    by_mu = [measures(r) for r in sorted(cases, key=lambda r: r.mu)]
+    return (report.rises([m[0] for m in by_mu]) and report.rises([m[5] for m in by_mu])
+            and report.falls([m[3] for m in by_mu]))
+
+
+def defaults(groups, bases):
+    """The rule's outcome (the docstring's last paragraph): one line per reading, then the verdict."""
+    full = lambda cases: sorted(round(r.mu, 6) for r in cases) == list(FRICTIONS)
+    if not full(bases.values()):
+        return ["- the matrix has not finished both frictions: no reading can decide yet"]
+    if reproduces_3_4(bases.values()):
+        return ["- the matrix itself reproduces claims 3 and 4: the defaults stay"]
+    lines, chosen = [], []
+    for reading, cases in groups.items():
+        if not full(cases):
+            lines.append(f"- {reading}: not sheared at both frictions yet, undecided")
+            continue
+        c34, trends = reproduces_3_4(cases), keeps_trends(cases)
+        lines.append(f"- {reading}: claims 3 and 4 {'reproduced' if c34 else 'not both reproduced'}, friction "
+                     f"trends {'kept' if trends else 'not kept'}: {'replaces' if c34 and trends else 'leaves'} the default")
+        if c34 and trends:
+            chosen.append(reading)
+    lines.append("- the defaults: " + (f"replaced by {', '.join(chosen)}" if chosen else
+                                       "the paper's text read literally, as they are"))
+    return lines
+
+
 def solid_volume(folders):
     """m^3: the balls' volume (overlaps counted twice, as DEM void ratios are) from the first
     final.csv in folders or their subfolders; None without one. Every case of one scene and
@@ -119,7 +162,7 @@ def table(sens_out, matrix_dir, v_solid=None):
     matrix = {r.name: r for r in report.find_runs(matrix_dir, {}) if r.completed}
     lines = ["| reading | case | " + " | ".join(m[0] for m in MEASURES) + " | void ratio after preparation |",
              "|" + "---|" * (3 + len(MEASURES))]
-    missing, judged, bases = [], [], {}
+    missing, judged, bases, groups = [], [], {}, {}
     for reading in sorted(os.listdir(sens_out)):
         folder = os.path.join(sens_out, reading)
         if not os.path.isdir(folder):
@@ -138,10 +181,11 @@ def table(sens_out, matrix_dir, v_solid=None):
             compared.append(run)
             bases[base.name] = base
         if compared:
+            groups[reading] = compared
             judged.append(f"- {reading} ({', '.join(r.name for r in compared)}): {verdicts(compared)}")
     if bases:
         judged.insert(0, f"- the matrix ({', '.join(sorted(bases))}): {verdicts(bases.values())}")
-    return lines, missing, judged
+    return lines, missing, judged, groups, bases
 
 
 def main(argv=None):
@@ -159,7 +203,7 @@ def main(argv=None):
             collect_matrix.copy_finished(folder, os.path.join(a.out, reading), links=False)
     v_solid = solid_volume([a.matrix_dir] + [os.path.join(a.sens_dir, r) for r in sorted(os.listdir(a.sens_dir))
                                              if os.path.isdir(os.path.join(a.sens_dir, r))])
-    lines, missing, judged = table(a.out, a.matrix_dir, v_solid)
+    lines, missing, judged, groups, bases = table(a.out, a.matrix_dir, v_solid)
     text = ["# Sensitivity: what the paper leaves unstated", "",
             "Made by `validation/sensitivity_report.py` from `validation/sensitivity.sh`'s runs; "
             "each cell is the matrix case's value -> the reading's (the change). " +
@@ -168,6 +212,8 @@ def main(argv=None):
         text += ["", "Readings whose matrix case has not finished: " + ", ".join(missing) + "."]
     if judged:
         text += ["", "## Claims 3 and 4 to 10% axial strain", "", __doc__.split("\n\n")[4].replace("\n", " "), ""] + judged
+        text += ["", "## The scene's defaults", "", __doc__.split("\n\n")[5].strip().replace("\n", " "), ""]
+        text += defaults(groups, bases)
     os.makedirs(a.out, exist_ok=True)
     with open(os.path.join(a.out, "README.md"), "w") as f:
         f.write("\n".join(text) + "\n")

@@ -9,9 +9,10 @@ import os
 import shutil
 
 
-def copy_case(case, folder, q_factor=1.0, broken=None, broken_first=0, extra=("inputs.txt",)):
+def copy_case(case, folder, q_factor=1.0, broken=None, broken_first=0, extra=("inputs.txt",), shear=None):
     """FOLDER: the case, its shear rows' q times q_factor; with broken given, the isotropic stage
-    lost that many bonds (summary.json), broken_first of them by its first history row."""
+    lost that many bonds (summary.json), broken_first of them by its first history row; shear
+    maps a column to a function of the axial strain that replaces it in the shear rows."""
     os.makedirs(folder)
     for name in ("psd.csv",) + tuple(extra):
         if os.path.isfile(os.path.join(case, name)):
@@ -29,9 +30,12 @@ def copy_case(case, folder, q_factor=1.0, broken=None, broken_first=0, extra=("i
     q, stage, intact = rows[0].index("q"), rows[0].index("stage"), rows[0].index("bonds_intact")
     first = next(r for r in rows[1:] if r[stage] == "isotropic")
     first[intact] = str(int(first[intact]) - broken_first)
+    eps = rows[0].index("axial_strain")
     for r in rows[1:]:
         if r[stage] == "shear":
             r[q] = repr(float(r[q]) * q_factor)
+            for col, f in (shear or {}).items():
+                r[rows[0].index(col)] = repr(float(f(float(r[eps]))))
     text = io.StringIO()
     csv.writer(text, lineterminator="\n").writerows(rows)
     with open(os.path.join(folder, "history.csv"), "w") as f:

@@ -82,7 +82,8 @@ if "same/s400e3_mu0.3" not in text or ("same", "s400e3_mu0.3") in rows:
     fail("the reading without a matrix case is not listed as missing")
 # Claims 3 and 4 to 10%: the identical reading is judged as the matrix is; a uniform change of q
 # changes neither verdict.
-judged = {line.split(" (")[0][2:]: line.split("): ", 1)[1] for line in text.splitlines() if line.startswith("- ")}
+claims = text.split("## Claims 3 and 4", 1)[1].split("\n## ", 1)[0]
+judged = {line.split(" (")[0][2:]: line.split("): ", 1)[1] for line in claims.splitlines() if line.startswith("- ")}
 if set(judged) != {"the matrix", "same", "stronger"}:
     fail(f"claims 3 and 4 judged for {sorted(judged)}")
 if not (judged["same"] == judged["stronger"] == judged["the matrix"]):
