@@ -85,11 +85,12 @@ inline void bond_parallel_steps(const BondParams* const* p, BondState* const* s,
   const BondStep<L> r = bond_step(b, k, dt);
   store(b, s);
   // Breaks are rare: while no lane fails, the forces and moments are all that leave the lanes
-  // (what bond_outcome returns for a bond that holds).
-  const Unpacked<L> sigma(r.sigma_max), tau(r.tau_max);
-  bool fails = false;
-  for (int a = 0; a < L::width; ++a) fails = fails || bond_fails(*p[a], sigma.lane[a], tau.lane[a]);
-  if (fails) {
+  // (what bond_outcome returns for a bond that holds). The check is bond_fails on all lanes at
+  // once: the same exact compares, so the same outcome in every lane.
+  const L sigma_c = gather<L>([&](int a) { return p[a]->sigma_c; });
+  const L tau_c = gather<L>([&](int a) { return p[a]->tau_c; });
+  const auto breakable = gather_mask<L>([&](int a) { return p[a]->breakable; });
+  if (any(breakable & ((r.sigma_max >= sigma_c) | (r.tau_max >= tau_c)))) {
     const UnpackedBondStep<L> lane(r);
     for (int a = 0; a < L::width; ++a) result(a, bond_outcome(*p[a], *s[a], lane[a]));
     return;

@@ -47,6 +47,9 @@ struct Mask2 {
   }
 };
 inline Mask2 operator>(Lane2 a, Lane2 b) { return {_mm_cmpgt_pd(a.v, b.v)}; }
+inline Mask2 operator>=(Lane2 a, Lane2 b) { return {_mm_cmpge_pd(a.v, b.v)}; }  // false if either is NaN
+inline Mask2 operator&(Mask2 a, Mask2 b) { return {_mm_and_pd(a.m, b.m)}; }
+inline Mask2 operator|(Mask2 a, Mask2 b) { return {_mm_or_pd(a.m, b.m)}; }
 inline bool any(Mask2 c) { return _mm_movemask_pd(c.m) != 0; }
 inline Lane2 select(Mask2 c, Lane2 if_true, Lane2 if_false) {
   return Lane2(_mm_or_pd(_mm_and_pd(c.m, if_true.v), _mm_andnot_pd(c.m, if_false.v)));

@@ -60,6 +60,9 @@ struct Mask4 {
 };
 // Ordered and quiet: false where either is NaN, as SSE2's cmpgtpd.
 [[CRUMBLE_AVX]] inline Mask4 operator>(Lane4 a, Lane4 b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_GT_OQ)}; }
+[[CRUMBLE_AVX]] inline Mask4 operator>=(Lane4 a, Lane4 b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_GE_OQ)}; }
+[[CRUMBLE_AVX]] inline Mask4 operator&(Mask4 a, Mask4 b) { return {_mm256_and_pd(a.m, b.m)}; }
+[[CRUMBLE_AVX]] inline Mask4 operator|(Mask4 a, Mask4 b) { return {_mm256_or_pd(a.m, b.m)}; }
 [[CRUMBLE_AVX]] inline bool any(Mask4 c) { return _mm256_movemask_pd(c.m) != 0; }
 [[CRUMBLE_AVX]] inline Lane4 select(Mask4 c, Lane4 if_true, Lane4 if_false) {
   return Lane4(_mm256_blendv_pd(if_false.v, if_true.v, c.m));

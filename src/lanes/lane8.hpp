@@ -64,6 +64,9 @@ struct Mask8 {
 };
 // Ordered and quiet: false where either is NaN, as SSE2's cmpgtpd.
 [[CRUMBLE_AVX512]] inline Mask8 operator>(Lane8 a, Lane8 b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_GT_OQ)}; }
+[[CRUMBLE_AVX512]] inline Mask8 operator>=(Lane8 a, Lane8 b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_GE_OQ)}; }
+[[CRUMBLE_AVX512]] inline Mask8 operator&(Mask8 a, Mask8 b) { return {__mmask8(a.m & b.m)}; }
+[[CRUMBLE_AVX512]] inline Mask8 operator|(Mask8 a, Mask8 b) { return {__mmask8(a.m | b.m)}; }
 [[CRUMBLE_AVX512]] inline bool any(Mask8 c) { return c.m != 0; }
 [[CRUMBLE_AVX512]] inline Lane8 select(Mask8 c, Lane8 if_true, Lane8 if_false) {
   return Lane8(_mm512_mask_blend_pd(c.m, if_false.v, if_true.v));
