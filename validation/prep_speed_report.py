@@ -84,27 +84,6 @@ def full_row(folder):
             f"{final.get('volumetric_strain', float('nan')):.4f} | {final.get('p', float('nan')) / 1e3:.1f} | {broken} |")
 
 
-def plot(default, other, tag, path):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    fig, axes = plt.subplots(1, 3, figsize=(15, 4.2))
-    top = min(report.end(r, "axial_strain") for r in default + other)
-    grid = np.linspace(0.0, top, 400)
-    for ax, (col, label, unit) in zip(axes, size_report.COLUMNS):
-        for runs, name in ((default, "default preparation"), (other, tag)):
-            ys = np.array([size_report.on_grid(r, col, grid) for r in runs]) * unit
-            line, = ax.plot(100 * grid, ys.mean(axis=0), label=f"{name} ({len(runs)} seeds)")
-            ax.fill_between(100 * grid, ys.min(axis=0), ys.max(axis=0), color=line.get_color(), alpha=0.2)
-        ax.set_xlabel("axial strain (%)")
-        ax.set_ylabel(label)
-        ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=8)
-    fig.suptitle("400 kPa, mu 0.4: two preparations of one specimen size (bands: range over seeds)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-
-
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("size_runs")
@@ -124,7 +103,9 @@ def main(argv=None):
         p.error(f"need at least two completed n{a.size}_seed<S> runs and one n{a.size}_seed<S>_{a.tag} "
                 f"(have {len(default)} and {len(other)})")
     worst, (peak_diff, peak_range) = compare(default, other)
-    plot(default, other, a.tag, os.path.join(a.out, "prep_curves.png"))
+    size_report.plot_bands([("default preparation", default), (a.tag, other)],
+                           min(report.end(r, "axial_strain") for r in default + other),
+                           "two preparations of one specimen size", os.path.join(a.out, "prep_curves.png"))
     keeps = all(v <= 1.0 for v in worst.values()) and peak_diff <= peak_range
     lines = ["# Does a shorter preparation change the sheared response?", "",
              __doc__.split("\n\n", 3)[3].strip().replace("\n", " "), "",

@@ -87,24 +87,27 @@ def prep_cells(runs):
     return cells
 
 
-def plot(size_runs, full, path):
+def plot_bands(groups, top, title, path, full=None):
+    """q, eps_v and B_b against axial strain to top: each group's (label, runs) seed mean with
+    the range over its seeds as a band, and the full specimen's curve in black if given."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.2))
-    grid = np.linspace(0.0, report.end(full, "axial_strain"), 400)
+    grid = np.linspace(0.0, top, 400)
     for ax, (col, label, unit) in zip(axes, COLUMNS):
-        for n, runs in sorted(size_runs.items()):
+        for name, runs in groups:
             ys = np.array([on_grid(r, col, grid) for r in runs]) * unit
-            line, = ax.plot(100 * grid, ys.mean(axis=0), label=f"{n} agglomerates ({len(runs)} seed{'s' * (len(runs) > 1)})")
+            line, = ax.plot(100 * grid, ys.mean(axis=0), label=f"{name} ({len(runs)} seed{'s' * (len(runs) > 1)})")
             if len(runs) > 1:
                 ax.fill_between(100 * grid, ys.min(axis=0), ys.max(axis=0), color=line.get_color(), alpha=0.2)
-        ax.plot(100 * grid, on_grid(full, col, grid) * unit, "k", lw=2, label=f"{FULL} (full)")
+        if full is not None:
+            ax.plot(100 * grid, on_grid(full, col, grid) * unit, "k", lw=2, label=f"{FULL} (full)")
         ax.set_xlabel("axial strain (%)")
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=8)
-    fig.suptitle("400 kPa, mu 0.4: specimen size against the full specimen (bands: range over seeds)")
+    fig.suptitle(f"400 kPa, mu 0.4: {title} (bands: range over seeds)")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
 
@@ -134,7 +137,8 @@ def main(argv=None):
     if not size_runs:
         p.error(f"no completed n<N>_seed<S> run in {a.size_runs} or {a.out}")
     verdicts = judge(size_runs, full)
-    plot(size_runs, full, os.path.join(a.out, "size_curves.png"))
+    plot_bands([(f"{n} agglomerates", runs) for n, runs in sorted(size_runs.items())], report.end(full, "axial_strain"),
+               "specimen size against the full specimen", os.path.join(a.out, "size_curves.png"), full)
     full_peak = float(np.max(report.smooth(full, "q")))
     lines = ["# How large must a specimen be?", "",
              __doc__.split("\n\n", 2)[2].strip().replace("\n", " "), "",

@@ -22,17 +22,13 @@ import sys
 
 import numpy as np
 
-src, work = sys.argv[1], sys.argv[2]
-sys.path.insert(0, os.path.join(src, "validation"))
+import script_test
+
+src, work = script_test.start()
+fail = script_test.fail
 import collect_matrix  # noqa: E402
 
 
-def fail(message):
-    print("FAIL:", message)
-    sys.exit(1)
-
-
-shutil.rmtree(work, ignore_errors=True)
 runs, out = os.path.join(work, "runs"), os.path.join(work, "out")
 committed = os.path.join(src, "validation", "small_matrix")
 cases = ["s400e3_mu0.2", "s400e3_mu0.8_uncrushable"]

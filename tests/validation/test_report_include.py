@@ -6,20 +6,14 @@ same files from the report's folder, and links with a scheme or an anchor left a
     test_report_include.py SOURCE_DIR WORK_DIR
 """
 import os
-import shutil
-import sys
 
-src, work = sys.argv[1], sys.argv[2]
-sys.path.insert(0, os.path.join(src, "validation"))
+import script_test
+
+src, work = script_test.start()
+fail = script_test.fail
 import report  # noqa: E402
 
 
-def fail(message):
-    print("FAIL:", message)
-    sys.exit(1)
-
-
-shutil.rmtree(work, ignore_errors=True)
 study, reports = os.path.join(work, "validation", "study"), os.path.join(work, "validation", "matrix")
 os.makedirs(study)
 os.makedirs(reports)

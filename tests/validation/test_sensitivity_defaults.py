@@ -10,21 +10,15 @@ with the matrix short of a friction nothing is decided.
 """
 import os
 import shutil
-import sys
 
-src, work = sys.argv[1], sys.argv[2]
-sys.path.insert(0, os.path.join(src, "validation"))
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import case_copies  # noqa: E402
+import case_copies
+import script_test
+
+src, work = script_test.start()
+fail = script_test.fail
 import sensitivity_report  # noqa: E402
 
 
-def fail(message):
-    print("FAIL:", message)
-    sys.exit(1)
-
-
-shutil.rmtree(work, ignore_errors=True)
 small = os.path.join(src, "validation", "small_matrix")
 
 

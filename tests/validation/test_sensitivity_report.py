@@ -13,22 +13,16 @@ import gzip
 import math
 import os
 import shutil
-import sys
 import tomllib
 
-src, work = sys.argv[1], sys.argv[2]
-sys.path.insert(0, os.path.join(src, "validation"))
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import case_copies  # noqa: E402
+import case_copies
+import script_test
+
+src, work = script_test.start()
+fail = script_test.fail
 import sensitivity_report  # noqa: E402
 
 
-def fail(message):
-    print("FAIL:", message)
-    sys.exit(1)
-
-
-shutil.rmtree(work, ignore_errors=True)
 matrix = os.path.join(src, "validation", "small_matrix")
 case = "s400e3_mu0.4"
 sens, out = os.path.join(work, "sens"), os.path.join(work, "out")

@@ -2,29 +2,23 @@
 """validation/size_report.py on size runs made from a committed case of validation/small_matrix
 (s400e3_mu0.4), which also stands in for the full specimen: two seeds identical to it deviate by
 0.0% and are within 10%, so theirs is the smallest size; a size whose q is 20% higher in every
-shear row is out on q alone; a --golden case judged like a size; bonds broken in the preparation are given as a share of the bonds,
-and of them those gone by the first history row; a tagged folder (size_study.sh --tag) is left out.
+shear row is out on q alone; a --golden case is judged like a size; bonds broken in the
+preparation are given as a share of the bonds, and of them those gone by the first history row;
+a tagged folder (size_study.sh --tag) is left out.
 
     test_size_report.py SOURCE_DIR WORK_DIR
 """
 import json
 import os
-import shutil
-import sys
 
-src, work = sys.argv[1], sys.argv[2]
-sys.path.insert(0, os.path.join(src, "validation"))
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import case_copies  # noqa: E402
+import case_copies
+import script_test
+
+src, work = script_test.start()
+fail = script_test.fail
 import size_report  # noqa: E402
 
 
-def fail(message):
-    print("FAIL:", message)
-    sys.exit(1)
-
-
-shutil.rmtree(work, ignore_errors=True)
 case = os.path.join(src, "validation", "small_matrix", "s400e3_mu0.4")
 runs, out = os.path.join(work, "runs"), os.path.join(work, "out")
 
