@@ -67,6 +67,10 @@ def judge(size_runs, full):
     return out
 
 
+def within(worst):
+    return all(v <= TOLERANCE for v in worst.values())
+
+
 def prep_breaks(run):
     """(% of the bonds broken in the isotropic stage, % broken by its first history row)."""
     stage = run.stage("isotropic") or {}
@@ -147,24 +151,21 @@ def main(argv=None):
              "| agglomerates | seeds | peak q (kPa), seed mean | peak q spread over seeds (kPa) | worst q deviation | "
              "worst eps_v deviation | worst B_b deviation | within 10% | bonds broken in preparation | "
              "of them by the first history row |", "|---|---|---|---|---|---|---|---|---|---|"]
-    smallest = None
-    for n, (count, worst, peak, spread) in verdicts.items():
-        ok = all(v <= TOLERANCE for v in worst.values())
-        if ok and smallest is None:
-            smallest = n
-        lines.append(f"| {n} | {count} | {peak / 1e3:.0f} | {spread / 1e3:.0f} | " + " | ".join(
-            f"{100 * worst[c]:.1f}%" for c, _, _ in COLUMNS) + f" | {'yes' if ok else 'no'} | "
-            + " | ".join(prep_cells(size_runs[n])) + " |")
+    def row(label, runs, verdict):
+        count, worst, peak, spread = verdict  # spread None: not a size of the study
+        return (f"| {label} | {count} | {peak / 1e3:.0f} | {'-' if spread is None else f'{spread / 1e3:.0f}'} | "
+                + " | ".join(f"{100 * worst[c]:.1f}%" for c, _, _ in COLUMNS)
+                + f" | {'yes' if within(worst) else 'no'} | " + " | ".join(prep_cells(runs)) + " |")
+
+    smallest = next((n for n, v in verdicts.items() if within(v[1])), None)
+    lines += [row(n, size_runs[n], v) for n, v in verdicts.items()]
     if a.golden:
         golden = report.Run(os.path.abspath(a.golden), 0.4, 400e3, True, {})
         if not golden.completed:
             p.error(f"{a.golden} is not a completed case")
-        _, worst, peak, _ = judge({0: [golden]}, full)[0]
         reach = min(report.end(golden, "axial_strain"), report.end(full, "axial_strain"))
-        lines.append(f"| golden: {report.agglomerates(golden.scene)} in `{golden.scene}`, to {100 * reach:.0f}% | 1 | "
-                     f"{peak / 1e3:.0f} | - | " + " | ".join(f"{100 * worst[c]:.1f}%" for c, _, _ in COLUMNS)
-                     + f" | {'yes' if all(v <= TOLERANCE for v in worst.values()) else 'no'} | "
-                     + " | ".join(prep_cells([golden])) + " |")
+        lines.append(row(f"golden: {report.agglomerates(golden.scene)} in `{golden.scene}`, to {100 * reach:.0f}%",
+                         [golden], judge({0: [golden]}, full)[0][:3] + (None,)))
     lines.append(f"| {FULL} (full) | 1 | {full_peak / 1e3:.0f} | - | - | - | - | - | " + " | ".join(prep_cells([full])) + " |")
     lines += ["", f"Smallest size within 10%: {smallest if smallest else 'none of those run'}.", "",
               "A smaller cube at the same void ratio starts further from the full specimen than its "
