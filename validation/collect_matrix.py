@@ -126,13 +126,22 @@ def table(out):
              "B_r (Eq. 2) at " + " / ".join(report.pct(e) for e in STRAINS_B) + " | E_f / E_w at the end |",
              "|" + "---|" * 12]
     for run in sorted((r for r in runs if r.completed), key=lambda r: (r.stress, not r.crushable, r.mu)):
-        prep = os.path.join(out, f"prep_s{run.name.split('_')[0][1:]}", "summary.json")
-        prep_seconds = None
-        if os.path.isfile(prep):
-            with open(prep) as f:
-                prep_seconds = report.stage_seconds(json.load(f))
-        lines.append(row(run, prep_seconds))
+        lines.append(row(run, preparation_seconds(out, run)))
     return lines
+
+
+def preparation_seconds(out, run):
+    """Wall seconds of the preparation a case was sheared from: the summary of its stress's
+    preparation folder whose file hash is the one the case's summary names (summary.json, or
+    summary.<hash>.json for a preparation since redone; copy_case), None if neither is it."""
+    folder = os.path.join(out, f"prep_s{run.name.split('_')[0][1:]}")
+    wanted = (run.summary.get("prepared_from") or {}).get("hash")
+    for name in ("summary.json", f"summary.{wanted}.json"):
+        path = os.path.join(folder, name)
+        if os.path.isfile(path) and (wanted is None or prepared_hash(path) == wanted):
+            with open(path) as f:
+                return report.stage_seconds(json.load(f))
+    return None
 
 
 def main(argv=None):

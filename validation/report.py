@@ -651,7 +651,7 @@ def not_measured(runs, scenes):
             lines.append("Every case of the matrix is complete.\n")
             continue
         names = ", ".join(f"s{s / 1e3:g}e3_mu{m:g}" + ("" if c else "_uncrushable") for s, m, c in missing)
-        lines.append(f"{len(missing)} of {len(want)} cases missing: {names}.\n")
+        lines.append(f"{len(missing)} of {len(want)} cases missing from this folder: {names}.\n")
         if sec is None:
             lines.append(f"Time per case: unknown ({how}).\n")
         else:
@@ -775,7 +775,10 @@ def main(argv=None):
                    "The paper's matrix: frictions " + ", ".join(f"{m:g}" for m in MATRIX_FRICTIONS) + " at "
                    + ", ".join(f"{s / 1e3:g}" for s in MATRIX_STRESSES) + " kPa, and the uncrushable specimens at "
                    f"{MATRIX_STRESSES[0] / 1e3:g} kPa (Fig. 8b).\n"]
-    scenes = [PAPER_SCENE] + sorted({r.scene for r in runs if r.scene and r.scene != PAPER_SCENE})
+    # The scenes this folder holds runs of (the paper's first), or the paper's when it holds none:
+    # a folder of small-specimen runs says what is missing of its own matrix, not the paper's.
+    present = {r.scene for r in runs if r.scene}
+    scenes = [x for x in [PAPER_SCENE] if x in present or not present] + sorted(present - {PAPER_SCENE})
     out += not_measured(runs, scenes)
     unknown = [r.name for r in runs if not r.scene]
     if unknown:

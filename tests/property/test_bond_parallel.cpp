@@ -349,7 +349,7 @@ TEST(BondParallel, TensionSceneBreaksAtTheTensileStrength) {
   }
   ASSERT_EQ(res.broke, BreakMode::tensile);
   const double F_c = 1e8 * std::numbers::pi * sq(lambda * r);  // N
-  EXPECT_NEAR(s.Fbn, 19.635, 1e-3 * 19.635);  // the scene's stated value, 0.1% as asked
+  EXPECT_NEAR(s.Fbn, 19.635, 1e-3 * 19.635);  // the scene's stated value (19.635 N), to 0.1%
   EXPECT_NEAR(s.Fbn, F_c, 1e-3 * F_c);        // one step adds 4e-5 of F_c: well inside 0.1%
   EXPECT_NEAR(k.xj.x() - 1e-3, 2.5e-5, 1e-3 * 2.5e-5);
   EXPECT_NEAR(step * dt, 2.5e-4, 1e-3 * 2.5e-4);

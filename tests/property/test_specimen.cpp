@@ -213,7 +213,9 @@ std::string specimen_errors(const SpecimenSpec& spec, const Specimen& s) {
   }
   // Summation-order rounding only.
   if (std::abs(L.prod() / v_solid - 1.0 - exo.void_ratio) > 1e-12) return "void ratio misreported";
-  if (std::abs(exo.void_ratio - spec.void_ratio) > 0.005 * spec.void_ratio)  // brief: 0.5 %
+  // MODEL (34) scales the drawn sizes to the target exactly: what is left is the cube root's
+  // and the two volume sums' rounding, a few ulp each on (1 + e0) (1e-12 is far above them).
+  if (std::abs(exo.void_ratio - spec.void_ratio) > 1e-12 * (1.0 + spec.void_ratio))
     return "void ratio off target";
 
   // Balls: agglomerate by agglomerate, r = R / 5, within the agglomerate's sphere, and wholly

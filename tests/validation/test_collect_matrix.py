@@ -8,8 +8,9 @@
 - a case still running (no "completed" status) is not copied;
 - the table has one row per finished case, whose peak q is the largest of the running mean of q
   over +-0.25% axial strain, computed here from the shear rows of history.csv;
-- a preparation redone with another file hash keeps the summary it replaces, and report.py's
-  prepared_states maps both file hashes to the state.
+- a preparation redone with another file hash keeps the summary it replaces, report.py's
+  prepared_states maps both file hashes to the state, and the table gives each case the wall
+  time of the preparation it was sheared from.
 
     test_collect_matrix.py SOURCE_DIR WORK_DIR
 """
@@ -105,7 +106,10 @@ open(os.path.join(runs, "prep_s400e3", "prepared.bin"), "wb").close()  # finishe
 collect_matrix.copy_finished(runs, out)  # copies the preparation first as it was, ...
 with open(path) as f:
     prep = json.load(f)
-prep["prepared"]["hash"] = "0123456789abcdef"  # ... then as redone
+prep["prepared"]["hash"] = "0123456789abcdef"  # ... then as redone, in another wall time
+first_seconds = report.stage_seconds(prep)
+for st in prep["stages"]:
+    st["seconds"] *= 3.0
 with open(path, "w") as f:
     json.dump(prep, f, indent=2)
 os.utime(path, (os.path.getmtime(path) + 20,) * 2)
@@ -118,5 +122,12 @@ if not os.path.isfile(os.path.join(out, "prep_s400e3", f"summary.{first}.json"))
 states = report.prepared_states(out)
 if states != {first: state, "0123456789abcdef": state}:
     fail(f"prepared states {states}")
+# The cases were sheared from the first preparation: the table gives its wall time, not the
+# redone one's.
+for line in collect_matrix.table(out)[2:]:
+    cells = [c.strip() for c in line.split("|")]
+    if cells[5] != collect_matrix.hours(first_seconds):
+        fail(f"{cells[1]}: preparation h {cells[5]}, the preparation it was sheared from took "
+             f"{collect_matrix.hours(first_seconds)} h")
 print(f"collect_matrix: {len(cases)} cases copied and tabulated, the unfinished one left; a redone "
       "preparation keeps the summary of the one it replaced")
