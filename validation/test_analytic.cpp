@@ -83,6 +83,52 @@ TEST(Analytic, BallComesToRestOnWall) {
   EXPECT_NEAR(overlap, expected, 1e-6 * expected);
 }
 
+// Density scaling s (MODEL (1), (2)) multiplies the integrated inertia, not the weight: a free
+// ball under gravity and a constant applied moment, undamped, gains v = -n dt g / s and
+// w = n dt M_a / (s I) in n steps; its critical time step (MODEL (7)) is sqrt(s) times the
+// unscaled one; and the ledger books the work of both loads as the kinetic energy of the
+// scaled inertia, MODEL (49) with s m and s I.
+TEST(Analytic, DensityScalingScalesTheInertiaNotTheLoads) {
+  const double r = 1e-3, g = 9.81, scale = 10.0, Ma = 1e-9;  // m, m/s^2, -, N m
+  const std::int64_t n = 1000;
+  auto spec_with = [&](double s) {
+    SceneSpec spec;
+    spec.path = "<scaled>";
+    spec.run.dt = 1e-6;
+    spec.run.gravity = {0, 0, -g};
+    spec.run.local_damping = 0.0;
+    spec.run.density_scaling = s;
+    spec.materials.push_back(glass(0.5));
+    BallSpec b = ball({0, 0, 0}, r);
+    b.moment = {0, 0, Ma};
+    spec.balls.push_back(b);
+    spec.stages.push_back(free_stage(n));
+    return spec;
+  };
+  Simulation sim = build_simulation(spec_with(scale));
+  const Simulation plain = build_simulation(spec_with(1.0));
+  // One square root of s m / k against one of m / k: a few ulp.
+  EXPECT_NEAR(critical_time_step(sim.scene) / critical_time_step(plain.scene), std::sqrt(scale), 1e-15 * std::sqrt(scale));
+  for (std::int64_t k = 0; k < n; ++k) step(sim);
+  const double m = ball_mass(r), I = 0.4 * m * r * r, dt = 1e-6;
+  const double v = -double(n) * dt * g / scale, w = double(n) * dt * Ma / (scale * I);
+  // n additions of one increment: n roundings of the running sum, under 1e-12 of it at n = 1000.
+  report("density scaling: v after n steps, -n dt g / s [m/s]", v, sim.scene.v[0].z(), 1e-12);
+  EXPECT_NEAR(sim.scene.v[0].z(), v, 1e-12 * std::abs(v));
+  report("density scaling: w after n steps, n dt M_a / (s I) [rad/s]", w, sim.scene.w[0].z(), 1e-12);
+  EXPECT_NEAR(sim.scene.w[0].z(), w, 1e-12 * w);
+  // The ledger stands at step n - 1, where MODEL (49) pairs the half-step velocities
+  // (n - 1) dt a and n dt a.
+  const double back = double(n - 1) / double(n);
+  const double kinetic = 0.5 * scale * m * v * (back * v) + 0.5 * scale * I * w * (back * w);
+  std::printf("density scaling: body work %.12g J, kinetic %.12g J (expected %.12g), residual %.3g J\n",
+              sim.ledger.body, sim.ledger.kinetic, kinetic, sim.ledger.residual());
+  // Sums of n terms each a few roundings off (above): 1e-12 of the energy.
+  EXPECT_NEAR(sim.ledger.kinetic, kinetic, 1e-12 * kinetic);
+  // MODEL (50): with no springs the books close exactly, up to the same rounding.
+  EXPECT_NEAR(sim.ledger.residual(), 0.0, 1e-12 * kinetic);
+}
+
 // A ball launched sliding without spin on a frictional wall starts rolling at 5/7 of its speed.
 TEST(Analytic, SlidingBallRollsAtFiveSevenths) {
   SceneSpec spec;

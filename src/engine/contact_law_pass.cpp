@@ -16,9 +16,8 @@ double reduced_mass(const Scene& s, Index i, Index j) {
   return a + b > 0.0 ? 1.0 / (a + b) : 0.0;
 }
 
-ContactMotion<double> motion(const Scene& s, const Pair& p) {
-  const PairKinematics k{s.x[p.i], s.x[p.j], s.v[p.i], s.v[p.j], s.w[p.i], s.w[p.j], s.r[p.i], s.r[p.j]};
-  return contact_motion(two_balls(k), s.dt);
+PairKinematics kinematics(const Scene& s, const Pair& p) {
+  return {s.x[p.i], s.x[p.j], s.v[p.i], s.v[p.j], s.w[p.i], s.w[p.j], s.r[p.i], s.r[p.j]};
 }
 
 void add_to_ledger(EnergyLedger& E, const ContactTerms& T) {
@@ -36,16 +35,12 @@ void law_contact_pass(Scene& s, EnergyLedger& E) {
     const double R = s.r[p.i] + s.r[p.j];
     ContactTerms T;
     if ((s.x[p.j] - s.x[p.i]).squaredNorm() < R * R) {
-      const ContactMotion<double> m = motion(s, p);
-      const Vec3 n = m.n.vec();
-      const Vec3 F = update_contact(s.contact_laws[x.law], p.law, p.state, x, n, m.n_mid.vec(), m.Un,
-                                    m.V.vec(), m.twist, s.dt, effective_radius(s.r[p.i], s.r[p.j]),
-                                    reduced_mass(s, p.i, p.j), T);
-      const Vec3 xc = m.xc.vec();
-      s.f[p.i] += -F; s.f[p.j] += F;
-      s.t[p.i] += (xc - s.x[p.i]).cross(-F); s.t[p.j] += (xc - s.x[p.j]).cross(F);
+      const PairForces F = contact_law_step(s.contact_laws[x.law], p.law, p.state, x, kinematics(s, p),
+                                            s.dt, reduced_mass(s, p.i, p.j), T);
+      s.f[p.i] += F.Fi; s.f[p.j] += F.Fj;
+      s.t[p.i] += F.Ti; s.t[p.j] += F.Tj;
     } else if (p.state.active) {
-      release_contact(p.state, x, motion(s, p).V.vec(), s.dt, T);
+      release_contact(p.state, x, contact_motion(two_balls(kinematics(s, p)), s.dt).V.vec(), s.dt, T);
     } else {
       continue;
     }

@@ -92,6 +92,19 @@ inline Vec3 update_contact(const ContactLaw& law, const LinearContactParams& p, 
   return F;
 }
 
+// One touching pair's step (update_contact) and what it does to the two balls: the force F on
+// j and -F on i, both acting at the contact point xc, so each ball's moment is (xc - x) x its
+// force and the pair exerts no net force or moment (Newton's third law). m_star: kg, as above.
+inline PairForces contact_law_step(const ContactLaw& law, const LinearContactParams& p,
+                                   ContactState& s, ContactExtra& x, const PairKinematics& k,
+                                   double dt, double m_star, ContactTerms& E) {
+  const ContactMotion<double> m = contact_motion(two_balls(k), dt);
+  const Vec3 F = update_contact(law, p, s, x, m.n.vec(), m.n_mid.vec(), m.Un, m.V.vec(), m.twist,
+                                dt, effective_radius(k.Ri, k.Rj), m_star, E);
+  const Vec3 xc = m.xc.vec();
+  return {-F, F, (xc - k.xi).cross(-F), (xc - k.xj).cross(F), E.slip};
+}
+
 // A contact that stopped touching at this step: the shear spring's energy is released (MODEL
 // (20)), the dashpots' last half trapezoid over [n-1, n] booked with the relative velocity of
 // this step (Vn along the old normal, Vt its shear part), and the state reset.

@@ -99,7 +99,10 @@ TEST(Golden, ShortRunStateHash) {
   char hash[20];
   std::snprintf(hash, sizeof hash, "%016llx", (unsigned long long)state_hash(sim.scene));
   const std::string file = kRefDir + "short_run_hash.txt";
-  if (regenerate()) std::ofstream(file) << hash << "\n";
+  if (regenerate()) {
+    std::ofstream(file) << hash << "\n";
+    GTEST_SKIP() << "CRUMBLE_REGENERATE: " << file << " written, not checked";
+  }
   std::string expected;
   std::ifstream(file) >> expected;
   EXPECT_EQ(expected, hash) << "regenerate with CRUMBLE_REGENERATE=1 if the change of bits is intended";
@@ -160,6 +163,7 @@ TEST(Golden, LedgerClosesAtEveryRow) {
 // compiler or flag set diverges chaotically after ~1e4 steps: regenerate with it.
 TEST(Golden, ReferenceNumbers) {
   const auto& runs = sweep();
+  if (regenerate()) GTEST_SKIP() << "CRUMBLE_REGENERATE: small_sweep.txt written, not checked";
   const auto ref = read_reference("small_sweep.txt");
   ASSERT_FALSE(ref.empty()) << "no reference: run with CRUMBLE_REGENERATE=1";
   for (const SweepRun& r : runs) {

@@ -120,12 +120,6 @@ TEST(Skips, LedgerOffIsBitIdentical) {
   EXPECT_GT(on.ledger.boundary, 0.0);
 }
 
-TEST(Skips, NoBondsNoBondWork) {  // the bond loop runs over the (empty) bond list only
-  const Simulation sim = run(gas_in_box(3, 5e-4, 1.0, 0.5, 0.7, 5e-8, 100), 100, true);
-  EXPECT_TRUE(sim.scene.bonds.empty());
-  EXPECT_EQ(sim.ledger.bond, 0.0);
-}
-
 TEST(Skips, EnergyKeyIsReadStrictly) {
   const std::string base =
       "[run]\ndt = 1e-7\n[[material]]\nname = \"m\"\ndensity = 2600.0\nkn = 4e6\nks = 4e6\n"

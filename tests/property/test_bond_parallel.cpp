@@ -179,6 +179,24 @@ RC_GTEST_PROP(BondParallel, InvariantUnderRigidMotion, ()) {
   }
 }
 
+// The cement disc of two unequal balls is sized by the smaller (MODEL (22)): Rb = lambda
+// min(Ri, Rj) whichever ball is i, A = pi Rb^2, I = pi Rb^4 / 4, J = 2 I. Each is one or two
+// roundings of the same products: 4 ulp.
+TEST(BondParallel, TheSmallerBallSizesTheBond) {
+  const double small = 3e-4, large = 5e-4, lambda = 0.5;
+  for (const bool small_first : {true, false}) {
+    const double Ri = small_first ? small : large, Rj = small_first ? large : small;
+    const BondState s = make_bond(Vec3::Zero(), Vec3(Ri + Rj, 0, 0), Ri, Rj, lambda);
+    EXPECT_EQ(s.Rb, 1.5e-4);  // 0.5 x 3e-4: halving is exact
+    const double Rb2 = 1.5e-4 * 1.5e-4;
+    EXPECT_NEAR(s.A, std::numbers::pi * Rb2, 4e-16 * s.A);
+    EXPECT_NEAR(s.I, std::numbers::pi * Rb2 * Rb2 / 4.0, 4e-16 * s.I);
+    EXPECT_NEAR(s.J, 2.0 * s.I, 4e-16 * s.J);
+    EXPECT_NEAR(s.inv_A * s.A, 1.0, 4e-16);
+    EXPECT_NEAR(s.Rb_by_I * s.I, s.Rb, 4e-16 * s.Rb);
+  }
+}
+
 RC_GTEST_PROP(BondParallel, StressFreeAtCreation, ()) {
   const Pair q = draw_pair(true);
   // A common translation: V = vj - vi and wj - wi are exactly zero, so is every increment.
@@ -351,8 +369,10 @@ TEST(BondParallel, TensionSceneBreaksAtTheTensileStrength) {
   const double F_c = 1e8 * std::numbers::pi * sq(lambda * r);  // N
   EXPECT_NEAR(s.Fbn, 19.635, 1e-3 * 19.635);  // the scene's stated value (19.635 N), to 0.1%
   EXPECT_NEAR(s.Fbn, F_c, 1e-3 * F_c);        // one step adds 4e-5 of F_c: well inside 0.1%
-  EXPECT_NEAR(k.xj.x() - 1e-3, 2.5e-5, 1e-3 * 2.5e-5);
-  EXPECT_NEAR(step * dt, 2.5e-4, 1e-3 * 2.5e-4);
+  // The pull moves j by 1e-9 m a step, 4e-5 of the opening at the break: 1e-4 allows the
+  // step on either side of the exact one.
+  EXPECT_NEAR(k.xj.x() - 1e-3, 2.5e-5, 1e-4 * 2.5e-5);
+  EXPECT_NEAR(step * dt, 2.5e-4, 1e-4 * 2.5e-4);
   // Linear spring: the trapezoidal work is exact, up to 2.5e4 roundings of the sum (1e-10);
   // the bond releases its energy at the middle of the break step.
   EXPECT_NEAR(bond_energy(p, [&] { BondState b = s; b.intact = true; return b; }()), work, 1e-10 * work);
@@ -580,11 +600,11 @@ RC_GTEST_PROP(BondParallel, FourLanesAreFourSingleSteps, ()) {
   bond_parallel_steps<Lane8>(p, s, two_balls<Lane8>([&](int a) -> const PairKinematics& { return k[a]; }), dt,
                              [&](int a, const BondResult& r) { out[a] = r; });
 }
-RC_GTEST_PROP(BondParallel, EightLanesAreEightSingleSteps, ()) {
+TEST(BondParallel, EightLanesAreEightSingleSteps) {
   // The engine runs eight lanes only on CPUs with AVX-512F and VL (engine.hpp, kernels); on
   // another CPU no engine path runs them and there is nothing to compare.
-  if (!cpu_has_avx512vl()) RC_SUCCEED("no AVX-512VL: the engine never runs eight lanes here");
-  check_lanes_are_single_steps<8>(bond_steps8);
+  if (!cpu_has_avx512vl()) GTEST_SKIP() << "no AVX-512VL: the engine never runs eight lanes here";
+  EXPECT_TRUE(rc::check("eight lanes are eight single steps", [] { check_lanes_are_single_steps<8>(bond_steps8); }));
 }
 
 // The lanes give rotate_onto_plane's bits too, including a flip beyond 120 degrees (no tilt).

@@ -55,14 +55,11 @@ struct Step {
   Vec3 Fi, Fj, Ti, Tj;
   ContactTerms E;
 };
+// The engine's step of one pair under a contact law (law_contact_pass calls the same function).
 Step law_step(const Case& c, ContactState& s, ContactExtra& x, double dt) {
-  const ContactMotion<double> m = contact_motion(two_balls(c.k), dt);
   Step out;
-  out.Fj = update_contact(c.law, c.p, s, x, m.n.vec(), m.n_mid.vec(), m.Un, m.V.vec(), m.twist, dt,
-                          effective_radius(c.k.Ri, c.k.Rj), c.m_star, out.E);
-  out.Fi = -out.Fj;
-  out.Ti = (m.xc.vec() - c.k.xi).cross(-out.Fj);
-  out.Tj = (m.xc.vec() - c.k.xj).cross(out.Fj);
+  const PairForces F = contact_law_step(c.law, c.p, s, x, c.k, dt, c.m_star, out.E);
+  out.Fi = F.Fi; out.Fj = F.Fj; out.Ti = F.Ti; out.Tj = F.Tj;
   return out;
 }
 
@@ -103,6 +100,22 @@ RC_GTEST_PROP(ContactLaw, HertzNormalForceIsTheEnergyGradient, ()) {
   // and S_n is dFn/dUn (same difference, the error 1/8 (h/Un)^2)
   const double dF = (hertz_mindlin(p, R, Un + h).Fn - hertz_mindlin(p, R, Un - h).Fn) / (2.0 * h);
   RC_ASSERT(std::abs(dF / hertz_mindlin(p, R, Un).S_n - 1.0) < 1e-7);
+}
+
+// Mindlin's tangential stiffness against Hertz's normal one, from the moduli alone: for two
+// bodies of one material (E, nu), E* = E / (2 (1 - nu^2)) and G* = E / (4 (1 + nu)(2 - nu)), so
+// k_t / S_n = 8 G* a / (2 E* a) = 2 (1 - nu) / (2 - nu) at every overlap (Mindlin 1949). Both
+// sides are a handful of roundings from the moduli: 1e-14 relative.
+RC_GTEST_PROP(ContactLaw, MindlinStiffnessIsTheHertzStiffnessTimesTheModuliRatio, ()) {
+  const double E = *in_range(1e6, 4e11), nu = *in_range(0.0, 0.49);
+  const double R = *in_range(1e-5, 0.1), Un = *in_range(1e-9, 1e-2) * R;
+  const HertzMindlinParams p{effective_young_modulus(E, nu, E, nu), effective_shear_modulus(E, nu, E, nu)};
+  RC_ASSERT(std::abs(p.E_star / (E / (2.0 * (1.0 - nu * nu))) - 1.0) < 1e-14);
+  RC_ASSERT(std::abs(p.G_star / (E / (4.0 * (1.0 + nu) * (2.0 - nu))) - 1.0) < 1e-14);
+  const HertzMindlinStiffness h = hertz_mindlin(p, R, Un);
+  RC_ASSERT(std::abs(h.k_t / h.S_n / (2.0 * (1.0 - nu) / (2.0 - nu)) - 1.0) < 1e-14);
+  // and the contact radius is sqrt(R* Un): S_n = 2 E* sqrt(R* Un)
+  RC_ASSERT(std::abs(h.S_n / (2.0 * p.E_star * std::sqrt(R * Un)) - 1.0) < 1e-14);
 }
 
 // Newton's third law and the balance of moments: the forces on i and j are opposite and the
@@ -147,7 +160,7 @@ RC_GTEST_PROP(ContactLaw, HertzMindlinIsInvariantUnderRigidMotion, (bool dashpot
 // energies is at least the trapezoidal work put into the spring,
 //   U(n) - U(n-1) + E_f + E_released >= -1/2 (Fs_held + Fs_new) . dUs,
 // with equality unless a reversing step booked no friction (MODEL (19)), and E_f, E_released
-// >= 0 (to 1e-12 of the stored energy scale: rounding of the sums).
+// >= 0 (to 1e-12 of the stored energy scale: the rounding of sums of terms of that size).
 RC_GTEST_PROP(ContactLaw, HertzMindlinNeverCreatesEnergy, ()) {
   const HertzMindlinParams p{effective_young_modulus(7e10, 0.3, 7e10, 0.3), effective_shear_modulus(7e10, 0.3, 7e10, 0.3)};
   ContactLaw law;
@@ -177,6 +190,10 @@ RC_GTEST_PROP(ContactLaw, HertzMindlinNeverCreatesEnergy, ()) {
     RC_ASSERT(E.slip >= 0.0);
     RC_ASSERT(E.released >= -scale);
     RC_ASSERT(U_new - U_old_shear + E.slip + E.released >= work - scale);
+    // and the friction booked is the balance's remainder whenever that is not negative (MODEL
+    // (19): a reversing step books none), so booking too much friction fails here.
+    const double exact = work - (U_new - U_old_shear) - E.released;
+    if (exact >= 0.0) RC_ASSERT(std::abs(E.slip - exact) <= scale);
   }
 }
 
@@ -207,6 +224,7 @@ RC_GTEST_PROP(ContactLaw, NoTensionDashpotNeverPulls, ()) {
 // damping_ratio (MODEL (61)) is -ln e / sqrt(ln^2 e + pi^2): 1 gives 0, and it falls as e rises.
 TEST(ContactLaw, DampingRatioOfTheRestitution) {
   EXPECT_EQ(damping_ratio(1.0), 0.0);
+  // The same expression with ln 0.5, its square and pi^2 as decimal constants: a few ulp of 0.22.
   EXPECT_NEAR(damping_ratio(0.5), 0.6931471805599453 / std::sqrt(0.4804530139182014 + 9.869604401089358), 1e-15);
   double last = 1.0;
   for (double e = 0.05; e <= 1.0; e += 0.05) {

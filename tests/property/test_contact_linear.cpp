@@ -97,7 +97,10 @@ RC_GTEST_PROP(ContactLinear, InvariantUnderRigidMotion, ()) {
   // Positions up to 0.06 m carry ~1e-17 m absolute rounding into an overlap of >= 2e-10 m, so
   // forces agree to ~1e-6 relative at the smallest overlaps generated; 1e-5 bounds it.
   RC_ASSERT((R * a.Fj - b.Fj).norm() <= 1e-5 * scale);
+  // The moments: that force error times an arm under the largest radius, 6e-4 m (1e-3 m here).
   RC_ASSERT((R * a.Tj - b.Tj).norm() <= 1e-5 * scale * 1e-3);
+  // The slip likewise; 1e-25 J is a floor for a step that books none in one frame and a rounding
+  // residue in the other.
   RC_ASSERT(std::abs(a.slip - b.slip) <= 1e-5 * (std::abs(a.slip) + 1e-30) + 1e-25);
 }
 
@@ -115,6 +118,8 @@ RC_GTEST_PROP(ContactLinear, ShearForceWithinCoulombLimitAfterEveryUpdate, ()) {
     contact_linear_step(c.p, c.s, c.k, kDt);
     // The cap scales Fs by limit/|Fs|: one rounding of relative size 1e-15.
     RC_ASSERT(c.s.Fs.norm() <= c.p.mu * c.s.Fn * (1.0 + 1e-14));
+    // Fs is projected onto the plane of n at every step: what is left along n is the rounding
+    // of that projection, ~1e-16 of |Fs|; 1e-12 bounds it with room for the rotation's.
     RC_ASSERT(std::abs(c.s.Fs.dot(c.s.n)) <= 1e-12 * (c.s.Fs.norm() + 1e-30));
     c.k.xj += kDt * c.k.vj;
     c.k.xi += kDt * c.k.vi;
@@ -262,10 +267,10 @@ RC_GTEST_PROP(ContactLinear, FourLanesAreFourSingleSteps, ()) {
   contact_linear_steps<Lane8>(p, s, two_balls<Lane8>([&](int a) -> const PairKinematics& { return k[a]; }), kDt,
                               [&](int a, const PairForces& F) { out[a] = F; });
 }
-RC_GTEST_PROP(ContactLinear, EightLanesAreEightSingleSteps, ()) {
+TEST(ContactLinear, EightLanesAreEightSingleSteps) {
   // The engine runs eight lanes only on CPUs with AVX-512F and VL (engine.hpp, kernels).
-  if (!cpu_has_avx512vl()) RC_SUCCEED("no AVX-512VL: the engine never runs eight lanes here");
-  check_lanes_are_single_steps<8>(contact_steps8);
+  if (!cpu_has_avx512vl()) GTEST_SKIP() << "no AVX-512VL: the engine never runs eight lanes here";
+  EXPECT_TRUE(rc::check("eight lanes are eight single steps", [] { check_lanes_are_single_steps<8>(contact_steps8); }));
 }
 
 TEST(ContactLinear, SeriesStiffness) {

@@ -133,13 +133,18 @@ TEST(Lanes, Vec3sGoToTheirLanesAndBack) {
   check_vec3s<Lane2>();
   ASSERT_TRUE(cpu_has_avx()) << "the four-lane kernels need AVX";
   check_vec3s_four();
-  if (cpu_has_avx512vl()) check_vec3s_eight();  // the engine runs eight lanes only with AVX-512VL
+}
+TEST(Lanes, EightVec3sGoToTheirLanesAndBack) {
+  if (!cpu_has_avx512vl()) GTEST_SKIP() << "no AVX-512VL: the engine never runs eight lanes here";
+  check_vec3s_eight();
 }
 
-RC_GTEST_PROP(Leapfrog, EightLanesAreEightSingleBalls, ()) {
+TEST(Leapfrog, EightLanesAreEightSingleBalls) {
   // The engine runs eight lanes only on CPUs with AVX-512F and VL (engine.hpp, kernels).
-  if (!cpu_has_avx512vl()) RC_SUCCEED("no AVX-512VL: the engine never runs eight lanes here");
-  std::vector<Ball> balls;
-  for (int k = 0; k < 8; ++k) balls.push_back(draw_ball());
-  check_eight_lanes(balls, draw(0.0, 0.99), draw(1e-9, 1e-6), *rc::gen::arbitrary<bool>());
+  if (!cpu_has_avx512vl()) GTEST_SKIP() << "no AVX-512VL: the engine never runs eight lanes here";
+  EXPECT_TRUE(rc::check("eight lanes are eight single balls", [] {
+    std::vector<Ball> balls;
+    for (int k = 0; k < 8; ++k) balls.push_back(draw_ball());
+    check_eight_lanes(balls, draw(0.0, 0.99), draw(1e-9, 1e-6), *rc::gen::arbitrary<bool>());
+  }));
 }
