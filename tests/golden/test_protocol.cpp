@@ -122,8 +122,16 @@ TEST(Protocol, EnergyLedgerClosesWhileCrushing) {
     EXPECT_GT(E.bond_released, 0.0);
     EXPECT_GT(E.contact_released, 0.0);
     EXPECT_GT(E.boundary, 0.0);
-    // The floor: |residual| under 1e-3 of the boundary work at every row.
-    for (const Row& row : run.rows) EXPECT_LE(std::abs(row.E.residual()), 1e-3 * std::abs(row.E.boundary) + 1e-12);
+    // The floor: |residual| under 1e-3 of the boundary work at every row: about five times the
+    // largest row measured (1.6e-4 to 1.8e-4 at the two coarser steps, in the first rows, where
+    // contact onset and the first breaks weigh most against a still small E_boundary); 1e-12 J
+    // covers rows where both are ~0.
+    double worst = 0.0;  // the largest |residual| / |E_boundary| over the rows
+    for (const Row& row : run.rows) {
+      if (row.E.boundary != 0.0) worst = std::max(worst, std::abs(row.E.residual() / row.E.boundary));
+      EXPECT_LE(std::abs(row.E.residual()), 1e-3 * std::abs(row.E.boundary) + 1e-12);
+    }
+    std::printf("largest |residual| / |E_boundary| of a row %.3g\n", worst);
     residual[level] = std::abs(E.residual());
   }
   const double order[2] = {std::log2(residual[0] / residual[1]), std::log2(residual[1] / residual[2])};
