@@ -36,9 +36,12 @@ if(CRUMBLE_TESTS)
   # The sweeps behind validation/chung_ooi/figures.py (not a test by itself).
   add_executable(chung_ooi_curves validation/chung_ooi/chung_ooi_curves.cpp)
   target_link_libraries(chung_ooi_curves PRIVATE crumble_engine)
+  # Makes the figures and the table against the paper's digitised curves, and fails only if one is
+  # missing or empty: a report, not a physics check (test_chung_ooi asserts the benchmark's cases).
   add_test(NAME chung_ooi_figures
            COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/validation/chung_ooi/figures.py
                    --curves $<TARGET_FILE:chung_ooi_curves> ${CMAKE_BINARY_DIR}/chung-ooi-figures)
+  set_tests_properties(chung_ooi_figures PROPERTIES LABELS report)
 endif()
 
 if(CRUMBLE_TESTS)

@@ -156,7 +156,8 @@ TEST(Analytic, SlidingBallRollsAtFiveSevenths) {
   // (1.6e-4 of the speed); the mean over many cycles is closer: 1e-3 is a safe bound.
   report("slide: rolling speed 5/7 v0 [m/s]", 5.0 / 7.0 * v0, v_roll, 1e-3);
   EXPECT_NEAR(v_roll, 5.0 / 7.0 * v0, 1e-3 * 5.0 / 7.0 * v0);
-  // Rolling without slip: v = w x r.
+  // Rolling without slip: v = w x r, up to the same oscillation seen at one instant: it moves v by
+  // 1.6e-4 v0 and w r by 5/2 of that (I = 2/5 m r^2), so |v - w r| <= 5.6e-4 v0; 2e-3 bounds it.
   EXPECT_NEAR(sim.scene.w[0].y() * r, sim.scene.v[0].x(), 2e-3 * v0);
 }
 
@@ -213,7 +214,9 @@ TEST(Analytic, EnergyErrorFallsAtSecondOrder) {
       EXPECT_GT(order, 1.7);
       EXPECT_LT(order, 2.3);
     }
-    EXPECT_LT(err[0], 1e-3);  // already small at the coarsest step
+    // And small in size, not only in order: (omega dt)^2 / 5 = 1e-3 at the coarsest step, omega dt
+    // = 0.07 (measured 2.9e-4); an error of first order, omega dt / 5 = 1.4e-2, would fail.
+    EXPECT_LT(err[0], 1e-3);
   }
 }
 

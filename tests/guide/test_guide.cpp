@@ -266,6 +266,11 @@ TEST(Guide, HeadOnImpactHistoryRows) {
   const ImpactRow& end = run.rows.back();
   expect_printed("it is minus the ", "9.4e-13", end.dE_kinetic);
   EXPECT_EQ(end.residual, -end.dE_kinetic);
+  // And it is the size the leapfrog allows: switching the spring on and off inside a step errs
+  // by O((omega dt)^2) of the energy exchanged, omega dt = pi dt / t_c = 0.006 here, so at most
+  // (omega dt)^2 E_strain at the peak (3.9e-12 J); an error of first order (6.6e-10) fails.
+  const double omega_dt = kPi / 518.4;  // t_c / dt = 518.4 steps (the first test)
+  EXPECT_LT(std::abs(end.dE_kinetic), omega_dt * omega_dt * peak.dE_strain);
 }
 
 // E1: the contact time of the head-on impact with ball kn doubled, counted as the student does,

@@ -201,8 +201,10 @@ TEST(ChungOoi, Test7TwoSpinningSpheresWithoutRelativeSlip) {
 // e = 0.5, the dashpot without tension (as the DEM codes of the paper: the impulse picture
 // takes Coulomb's limit on the net normal impulse). Reference: in gross sliding (x = 3.5 mu (1 + e) v_n / V_s < 1) the contact point's
 // tangential ratio is beta = -V_s'/V_s = x - 1 (e: the run's normal ratio), as the paper's
-// curves for both materials above tan(theta) = 2.1. Criterion, set before the run: beta within
-// 0.01 at 70 to 85 degrees.
+// curves for both materials above tan(theta) = 2.1. Criterion: beta within 2e-3 at 70 to 85
+// degrees, as test 8: the arm R - Un/2 moves beta by less than 5e-4 (Un/R < 2e-3) and 2e-3 leaves
+// room for the O(dt^2) of 2000 steps per contact (first set at 0.01 before any run; measured
+// within 9e-5).
 TEST(ChungOoi, Test6SpinningSphereOnARigidPlaneInGrossSliding) {
   for (double deg : {70.0, 75.0, 80.0, 85.0}) {
     const double R = 0.1, vn = 0.2, mu = 0.4, tan_theta = std::tan(deg * std::numbers::pi / 180.0);
@@ -219,8 +221,8 @@ TEST(ChungOoi, Test6SpinningSphereOnARigidPlaneInGrossSliding) {
     const double Vs = -R * w, Vs_after = v1.x() - R * w1.y();  // contact point, x (arm -R z)
     const double beta_expected = 3.5 * mu * (1.0 + e) * vn / (R * w) - 1.0;
     const std::string name = "test 6 at " + std::to_string(int(deg)) + " deg";
-    report(name + ": beta = -V_s'/V_s", beta_expected, -Vs_after / Vs, 0.01, false);
-    EXPECT_NEAR(-Vs_after / Vs, beta_expected, 0.01) << name;
+    report(name + ": beta = -V_s'/V_s", beta_expected, -Vs_after / Vs, 2e-3, false);
+    EXPECT_NEAR(-Vs_after / Vs, beta_expected, 2e-3) << name;
   }
 }
 
