@@ -86,7 +86,10 @@ inline Vec3 update_contact(const ContactLaw& law, const LinearContactParams& p, 
     F += Fdn * n + Fds;
   }
   E.slip = shear.slip;
-  E.released = held.released;
+  // MODEL (60): what the rescale took from the spring, less what the unscaled force (the one the
+  // balls felt at n-1, which the ledger's trapezoid pairs with theirs at n) did beyond the
+  // rescaled one over this step's increment. 0 when nothing was rescaled.
+  E.released = held.released - 0.5 * (Fs_rot - held.Fs).dot(dUs);
   s.Fs = shear.Fs.vec(); s.n = n; s.Fn = Fn; s.active = true;
   x.Un = Un; x.k_t = k_t; x.Fdn = Fdn; x.Fds = Fds;
   return F;

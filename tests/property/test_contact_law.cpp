@@ -157,10 +157,12 @@ RC_GTEST_PROP(ContactLaw, HertzMindlinIsInvariantUnderRigidMotion, (bool dashpot
 
 // No energy from the tangential spring: over any sequence of overlaps (growing and shrinking)
 // and shear increments, every step's stored-energy change plus its friction and released
-// energies is at least the trapezoidal work put into the spring,
-//   U(n) - U(n-1) + E_f + E_released >= -1/2 (Fs_held + Fs_new) . dUs,
-// with equality unless a reversing step booked no friction (MODEL (19)), and E_f, E_released
-// >= 0 (to 1e-12 of the stored energy scale: the rounding of sums of terms of that size).
+// energies is at least the trapezoidal work the balls put into the spring, with the force they
+// felt at n-1 (before any rescale, MODEL (60)),
+//   U(n) - U(n-1) + E_f + E_released >= -1/2 (Fs_old + Fs_new) . dUs,
+// with equality unless a reversing step booked no friction (MODEL (19)); E_f >= 0, and
+// E_released >= 0 unless the step's increment exceeds the spring's stretch (MODEL (60)); all to
+// 1e-12 of the stored energy scale: the rounding of sums of terms of that size.
 RC_GTEST_PROP(ContactLaw, HertzMindlinNeverCreatesEnergy, ()) {
   const HertzMindlinParams p{effective_young_modulus(7e10, 0.3, 7e10, 0.3), effective_shear_modulus(7e10, 0.3, 7e10, 0.3)};
   ContactLaw law;
@@ -184,11 +186,10 @@ RC_GTEST_PROP(ContactLaw, HertzMindlinNeverCreatesEnergy, ()) {
     // The shear part of contact_energy (the normal part, larger by 1e4, would round it away).
     const double U_new = 0.5 * s.Fs.squaredNorm() / x.k_t;
     const double U_old_shear = k_old > 0.0 ? 0.5 * Fs_old.squaredNorm() / k_old : 0.0;
-    const Vec3 Fs_held = k_old > 0.0 && x.k_t < k_old ? Vec3((x.k_t / k_old) * Fs_old) : Fs_old;
-    const double work = -0.5 * (Fs_held + s.Fs).dot(Vt * dt);
+    const double work = -0.5 * (Fs_old + s.Fs).dot(Vt * dt);
     const double scale = 1e-12 * (U_old_shear + U_new + std::abs(work)) + 1e-30;
     RC_ASSERT(E.slip >= 0.0);
-    RC_ASSERT(E.released >= -scale);
+    if (k_old == 0.0 || Fs_old.dot(Vt * dt) <= Fs_old.squaredNorm() / k_old) RC_ASSERT(E.released >= -scale);
     RC_ASSERT(U_new - U_old_shear + E.slip + E.released >= work - scale);
     // and the friction booked is the balance's remainder whenever that is not negative (MODEL
     // (19): a reversing step books none), so booking too much friction fails here.

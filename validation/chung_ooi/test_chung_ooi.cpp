@@ -33,6 +33,19 @@ void expect_hertz_impact(const std::string& name, double overlap, double force, 
   EXPECT_NEAR(seen.duration / duration, 1.0, 5e-3) << name;
 }
 
+// The books of a finished impact close (MODEL (56)): friction, the dashpots (the shear one
+// included, MODEL (62)-(63)) and the released shear spring account for what the spheres lost.
+// The residual is O(dt^2) over 2000 steps a contact, measured up to 7e-8 of the energy the
+// spheres brought (test 6); 1e-6 fails the first-order error of MODEL (60) without its last
+// term, 1.1e-5 to 2.3e-5 in tests 4 and 6.
+void expect_books_close(Seen& seen, double E0, const std::string& name) {
+  refresh_stored_energy(seen.sim);
+  const EnergyLedger& E = seen.sim.ledger;
+  std::printf("%s: friction %.4g J, viscous %.4g J, released %.4g J, residual %.3g of %.4g J\n", name.c_str(),
+              E.friction, E.viscous, E.contact_released, E.residual(), E0);
+  EXPECT_LT(std::abs(E.residual()), 1e-6 * E0) << name;
+}
+
 }  // namespace
 
 // Test 1: two identical spheres, R = 10 mm, meet head-on at 10 m/s each, elastic (no dashpot).
@@ -120,13 +133,14 @@ TEST(ChungOoi, Test4ObliqueImpactInGrossSliding) {
       const HertzImpact h = hertz_impact(m.E / (1.0 - m.nu * m.nu), R, mass, vn);
       SceneSpec spec = impact_scene(material(m, mu, 0.98, true), {ball({0, 0, R}, R, {vt, 0, -vn})}, h.duration / 2000.0);
       spec.walls = {rigid_floor(mu, std::nullopt)};
-      const Seen seen = run_impact(build_simulation(spec), true, 20000);
+      Seen seen = run_impact(build_simulation(spec), true, 20000);
       const Vec3& v1 = seen.sim.scene.v[0];
       const Vec3& w1 = seen.sim.scene.w[0];
       const double e = v1.z() / vn;
       const double et_expected = 1.0 - mu * (1.0 + e) / std::tan(theta);
       const double w_expected = 2.5 * mu * (1.0 + e) * vn / R;
       const std::string name = std::string("test 4, ") + m.name + " at " + std::to_string(int(deg)) + " deg";
+      expect_books_close(seen, 0.5 * mass * v * v, name);
       report(name + ": tangential ratio v_t'/v_t", et_expected, v1.x() / vt, 1e-2);
       report(name + ": spin (rad/s)", w_expected, w1.y(), 1e-2);
       EXPECT_NEAR(v1.x() / vt / et_expected, 1.0, 1e-2) << name;
@@ -183,9 +197,11 @@ TEST(ChungOoi, Test7TwoSpinningSpheresWithoutRelativeSlip) {
     const SceneSpec spec = impact_scene(material(kAlAlloy, 0.4, 0.5),
                                         {ball({0, 0, 0}, R, {v, 0, 0}, {0, 0, w}), ball({2 * R, 0, 0}, R, {-v, 0, 0}, {0, 0, -w})},
                                         h.duration / 2000.0);
-    const Seen seen = run_impact(build_simulation(spec), false, 20000);
+    Seen seen = run_impact(build_simulation(spec), false, 20000);
     const Scene& s = seen.sim.scene;
     const std::string name = "test 7 at w = " + std::to_string(w);
+    const double m7 = sphere_mass(kAlAlloy, R);
+    expect_books_close(seen, 2.0 * (0.5 * m7 * v * v + 0.5 * 0.4 * m7 * R * R * w * w), name);
     report(name + ": tangential velocity (m/s)", 0.0, s.v[0].y(), 1e-12 * w * R, false);
     report(name + ": spin (rad/s)", w, s.w[0].z(), 1e-12);
     EXPECT_NEAR(s.v[0].y(), 0.0, 1e-12 * w * R) << name;
@@ -214,13 +230,14 @@ TEST(ChungOoi, Test6SpinningSphereOnARigidPlaneInGrossSliding) {
     SceneSpec spec = impact_scene(material(kAlAlloy, mu, 0.5, true), {ball({0, 0, R}, R, {0, 0, -vn}, {0, w, 0})},
                                   h.duration / 2000.0);
     spec.walls = {rigid_floor(mu, std::nullopt)};
-    const Seen seen = run_impact(build_simulation(spec), true, 20000);
+    Seen seen = run_impact(build_simulation(spec), true, 20000);
     const Vec3& v1 = seen.sim.scene.v[0];
     const Vec3& w1 = seen.sim.scene.w[0];
     const double e = v1.z() / vn;
     const double Vs = -R * w, Vs_after = v1.x() - R * w1.y();  // contact point, x (arm -R z)
     const double beta_expected = 3.5 * mu * (1.0 + e) * vn / (R * w) - 1.0;
     const std::string name = "test 6 at " + std::to_string(int(deg)) + " deg";
+    expect_books_close(seen, 0.5 * mass * vn * vn + 0.5 * 0.4 * mass * R * R * w * w, name);
     report(name + ": beta = -V_s'/V_s", beta_expected, -Vs_after / Vs, 2e-3, false);
     EXPECT_NEAR(-Vs_after / Vs, beta_expected, 2e-3) << name;
   }
