@@ -4,12 +4,13 @@ one specimen size, prepared the default way (validation/size_study.sh, folders n
 another way (size_study.sh --set ... --tag TAG, folders n<N>_seed<S>_<TAG>), several seeds each.
 
     /usr/bin/python3 validation/prep_speed_report.py SIZE_RUNS_DIR --size N --tag TAG
-        [--full PREP_DIR ...] [--out validation/prep_speed]
+        [--full [LABEL=]PREP_DIR ...] [--out validation/prep_speed]
 
 Completed runs are copied to OUT/<run>/; OUT/README.md gets the criterion, the preparations'
 cost (steps of the isotropic stage), the comparison and OUT/prep_curves.png. --full names
-preparations of the full specimen (crumble run --prepare folders), whose steps, volumetric strain
-and broken bonds are listed beside.
+preparations of the full specimen (crumble run --prepare folders, each optionally with a label,
+for example the settings that made it), whose steps, volumetric strain and broken bonds are
+listed beside.
 
 The criterion, fixed before any shorter preparation was sheared: the other preparation keeps the
 sheared response when, for each of q (its running mean over +-0.25% axial strain), eps_v and B_b,
@@ -74,13 +75,16 @@ def preparation_row(label, runs):
             + " | ".join(size_report.prep_cells(runs)) + f" | {np.mean(peaks):.0f} ({min(peaks):.0f}-{max(peaks):.0f}) |")
 
 
-def full_row(folder):
+def full_row(arg):
+    """A row for --full's LABEL=DIR (or DIR, labelled by its folder name)."""
+    label, _, folder = arg.rpartition("=")
+    label = label or os.path.basename(os.path.normpath(folder))
     with open(os.path.join(folder, "summary.json")) as f:
         summary = json.load(f)
     stage = next((s for s in summary.get("stages", []) if s["name"] == "isotropic"), {})
     final, total = stage.get("final", {}), stage.get("bonds_intact_at_start") or 0
     broken = f"{100.0 * stage.get('bonds_broken', 0) / total:.2f}%" if total else "-"
-    return (f"| {os.path.basename(os.path.normpath(folder))} | {summary.get('status')} | {stage.get('steps', 0):,} | "
+    return (f"| {label} | {summary.get('status')} | {stage.get('steps', 0):,} | "
             f"{final.get('volumetric_strain', float('nan')):.4f} | {final.get('p', float('nan')) / 1e3:.1f} | {broken} |")
 
 
@@ -99,35 +103,43 @@ def main(argv=None):
         if wanted.match(name) and os.path.isdir(src) and collect_matrix.finished(src):
             collect_matrix.copy_case(src, os.path.join(a.out, name))
     default, other = runs_of(a.out, a.size, None), runs_of(a.out, a.size, a.tag)
-    if len(default) < 2 or not other:
-        p.error(f"need at least two completed n{a.size}_seed<S> runs and one n{a.size}_seed<S>_{a.tag} "
-                f"(have {len(default)} and {len(other)})")
+    lines = ["# Does a shorter preparation change the sheared response?", "",
+             __doc__.split("\n\n", 3)[3].strip().replace("\n", " "), "",
+             f"Made by `validation/prep_speed_report.py` from the runs of `validation/size_study.sh` at "
+             f"{a.size} agglomerates, the default preparation against `{a.tag}`.", ""]
+    judged = len(default) >= 2 and bool(other)
+    if judged:
+        lines += judgement(a, default, other)
+    else:  # the preparations' cost can be listed before the sheared runs exist
+        lines += [f"Not yet judged: the comparison needs at least two completed n{a.size}_seed<S> runs and one "
+                  f"n{a.size}_seed<S>_{a.tag}; there are {len(default)} and {len(other)}.", ""]
+    if a.full:
+        lines += ["The full specimen's preparations:", "",
+                  "| preparation | status | isotropic steps | volumetric strain | p at the end (kPa) | bonds broken |",
+                  "|---|---|---|---|---|---|"] + [full_row(f) for f in a.full] + [""]
+    if judged:
+        lines += ["![prep curves](prep_curves.png)", ""]
+    with open(os.path.join(a.out, "README.md"), "w") as f:
+        f.write("\n".join(lines))
+    print(os.path.join(a.out, "README.md"))
+    return 0
+
+
+def judgement(a, default, other):
+    """The comparison's table, worst differences and verdict; draws OUT/prep_curves.png."""
     worst, (peak_diff, peak_range) = compare(default, other)
     size_report.plot_bands([("default preparation", default), (a.tag, other)],
                            min(report.end(r, "axial_strain") for r in default + other),
                            "two preparations of one specimen size", os.path.join(a.out, "prep_curves.png"))
     keeps = all(v <= 1.0 for v in worst.values()) and peak_diff <= peak_range
-    lines = ["# Does a shorter preparation change the sheared response?", "",
-             __doc__.split("\n\n", 3)[3].strip().replace("\n", " "), "",
-             f"Made by `validation/prep_speed_report.py` from the runs of `validation/size_study.sh` at "
-             f"{a.size} agglomerates, the default preparation against `{a.tag}`.", "",
-             "| preparation | seeds | isotropic steps, mean (range) | bonds broken in preparation | "
-             "of them by the first history row | peak q (kPa), mean (range) |", "|---|---|---|---|---|---|",
-             preparation_row("default", default), preparation_row(a.tag, other), "",
-             "Worst difference of the means over the allowance (at most 1 passes): " + ", ".join(
-                 f"{label.split(' (')[0]} {worst[col]:.2f}" for col, label, _ in size_report.COLUMNS)
-             + f"; peak q {peak_diff / 1e3:.0f} kPa apart against a seed range of {peak_range / 1e3:.0f} kPa.", "",
-             f"Verdict: `{a.tag}` {'keeps' if keeps else 'does not keep'} the sheared response within the spread "
-             "between seeds.", ""]
-    if a.full:
-        lines += ["The full specimen's preparations:", "",
-                  "| preparation | status | isotropic steps | volumetric strain | p at the end (kPa) | bonds broken |",
-                  "|---|---|---|---|---|---|"] + [full_row(f) for f in a.full] + [""]
-    lines += ["![prep curves](prep_curves.png)", ""]
-    with open(os.path.join(a.out, "README.md"), "w") as f:
-        f.write("\n".join(lines))
-    print(os.path.join(a.out, "README.md"))
-    return 0
+    return ["| preparation | seeds | isotropic steps, mean (range) | bonds broken in preparation | "
+            "of them by the first history row | peak q (kPa), mean (range) |", "|---|---|---|---|---|---|",
+            preparation_row("default", default), preparation_row(a.tag, other), "",
+            "Worst difference of the means over the allowance (at most 1 passes): " + ", ".join(
+                f"{label.split(' (')[0]} {worst[col]:.2f}" for col, label, _ in size_report.COLUMNS)
+            + f"; peak q {peak_diff / 1e3:.0f} kPa apart against a seed range of {peak_range / 1e3:.0f} kPa.", "",
+            f"Verdict: `{a.tag}` {'keeps' if keeps else 'does not keep'} the sheared response within the spread "
+            "between seeds.", ""]
 
 
 if __name__ == "__main__":

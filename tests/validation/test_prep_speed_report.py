@@ -2,7 +2,8 @@
 """validation/prep_speed_report.py on runs made from a committed case of validation/small_matrix
 (s400e3_mu0.4): a tagged preparation whose seeds are those of the default keeps the response;
 one whose q is 50% higher in every shear row does not, on q alone; the isotropic steps are the
-case's; a full-specimen preparation folder is listed with its steps.
+case's; a full-specimen preparation folder is listed with its steps, also before any tagged run
+exists (then nothing is judged).
 
     test_prep_speed_report.py SOURCE_DIR WORK_DIR
 """
@@ -47,4 +48,9 @@ higher = verdict("higher")
 # q 1.5 against the default's mean 1.05: 0.45 q off against a range of 0.1 q, 4.5 allowances.
 if "Verdict: `higher` does not keep" not in higher or "q 4.50, eps_v 0.00, B_b 0.00" not in higher:
     fail("q 50% higher keeps the response:\n" + higher)
-print("prep_speed_report: identical seeds keep the response, q +50% does not, steps listed")
+# Before the sheared runs exist the preparations' cost is still listed, and nothing is judged.
+early = verdict("none", "--full", "the default=" + os.path.join(matrix, "prep_s400e3"))
+if "Not yet judged" not in early or "Verdict" in early or f"| the default | prepared | {steps:,} |" not in early:
+    fail("with no tagged runs the report judges, or leaves out the full preparation:\n" + early)
+print("prep_speed_report: identical seeds keep the response, q +50% does not, steps listed; "
+      "nothing judged before the runs exist")
