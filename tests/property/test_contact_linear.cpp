@@ -172,6 +172,44 @@ RC_GTEST_PROP(ContactLinear, FrictionNeverAddsEnergyAndClosesTheShearBalance, ()
   }
 }
 
+// A ball against a wall (contact_wall_step, MODEL section 2 with the wall as body i): the same
+// scene turned by Q gives the turned force and moment, and moving ball and wall by a common
+// velocity changes nothing but rounding (the law sees only the relative motion). Fresh
+// contacts, then one more step with the stored spring. Rounding: velocities up to 0.2 m/s carry
+// ~3e-17 m/s into the relative velocity, a shear increment of ~3e-24 m at dt = 1e-7 s, against
+// a normal force Kn Un >= 0.8 uN: 1e-9 of |F| bounds both.
+RC_GTEST_PROP(ContactWall, TurnsWithTheSceneAndSeesOnlyTheRelativeMotion, ()) {
+  const double R = *in_range(2e-4, 6e-4), Un = *in_range(1e-6, 0.02) * R;
+  const Vec3 n = unit(*vec_in(1.0)), v = *vec_in(0.1), w = *vec_in(100.0), vw = *vec_in(0.1), u = *vec_in(0.1);
+  const LinearContactParams p{2e6, 2e6, *in_range(0.0, 1.0)};
+  const Eigen::Matrix3d Q = rotation(*vec_in(1.0), *in_range(-3.0, 3.0));
+  ContactState a, b, c;
+  for (int k = 0; k < 2; ++k) {
+    const WallForce A = contact_wall_step(p, a, n, Un, v, w, R, vw, kDt);
+    const WallForce B = contact_wall_step(p, b, Q * n, Un, Q * v, Q * w, R, Q * vw, kDt);
+    const WallForce C = contact_wall_step(p, c, n, Un, v + u, w, R, vw + u, kDt);
+    const double F = A.F.norm();
+    RC_ASSERT((Q * A.F - B.F).norm() <= 1e-9 * F);
+    RC_ASSERT((Q * A.T - B.T).norm() <= 1e-9 * F * R);  // moments: arms under R
+    RC_ASSERT((A.F - C.F).norm() <= 1e-9 * F);
+    RC_ASSERT((A.T - C.T).norm() <= 1e-9 * F * R);
+    // The force acts at the contact point on the normal through the centre: no moment about n.
+    RC_ASSERT(std::abs(A.T.dot(n)) <= 1e-12 * F * R);
+  }
+}
+
+// The wall's normal spring: F . n = Kn Un on a fresh contact, minus the gradient of its
+// energy 1/2 Kn Un^2 (exact in binary up to the one product).
+RC_GTEST_PROP(ContactWall, NormalForceIsKnTimesTheOverlap, ()) {
+  const double R = *in_range(2e-4, 6e-4), Un = *in_range(1e-6, 0.02) * R;
+  const Vec3 n = unit(*vec_in(1.0));
+  const LinearContactParams p{2e6, 2e6, 0.5};
+  ContactState s;
+  const WallForce F = contact_wall_step(p, s, n, Un, Vec3::Zero(), Vec3::Zero(), R, Vec3::Zero(), kDt);
+  RC_ASSERT(std::abs(F.F.dot(n) - p.Kn * Un) <= 1e-15 * p.Kn * Un);  // the dot of a unit vector
+  RC_ASSERT(std::abs(contact_energy(p, s) - 0.5 * p.Kn * Un * Un) <= 1e-15 * p.Kn * Un * Un);
+}
+
 RC_GTEST_PROP(DampingLocal, NeverAddsEnergy, ()) {
   const double alpha = *in_range(0.0, 0.99);
   const Vec3 F = *vec_in(10.0), v = *vec_in(1.0);
