@@ -78,6 +78,7 @@ if(CRUMBLE_TESTS)
   crumble_test(test_ledger_order SOURCES tests/property/test_ledger_order.cpp LIBS crumble_engine)
   crumble_test(test_divergence SOURCES tests/property/test_divergence.cpp LIBS crumble_engine)
   crumble_test(test_skips SOURCES tests/golden/test_skips.cpp LIBS crumble_engine crumble_io)
+  crumble_test(test_stage_start SOURCES tests/golden/test_stage_start.cpp LIBS crumble_engine)
 endif()
 
 if(CRUMBLE_TESTS)

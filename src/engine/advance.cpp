@@ -20,9 +20,8 @@ using divergence::num;
 bool can_spin(const Scene& s) {
   // Ball-ball friction: the stage's values (pair_params), else min(mu_i, mu_j) > 0 for a pair.
   const auto rough = std::count_if(s.mu.begin(), s.mu.end(), [](double m) { return m > 0.0; });
-  const bool pair_friction = s.stage_friction >= 0.0
-                                 ? s.stage_friction > 0.0 || s.stage_intra_friction > 0.0
-                                 : rough >= 2;
+  const bool pair_friction = s.stage_intra_friction > 0.0 ||
+                             (s.stage_friction >= 0.0 ? s.stage_friction > 0.0 : rough >= 2);
   bool wall_friction = false;
   for (const Wall& W : s.walls) wall_friction = wall_friction || (rough > 0 && W.mu > 0.0);
   if (pair_friction || wall_friction) return true;

@@ -32,8 +32,9 @@ struct Diverged : std::runtime_error {
 
 // Overlap limit, fraction of the smaller radius, over the deepest overlap the stage started
 // with: sound linear-contact runs keep overlaps to a few percent of r, but a generated specimen
-// starts with overlaps between agglomerates up to about 1.25 r (MODEL section 4; `crumble check` prints
-// it), which its preparation stage pushes apart. So an overlap may grow by half a radius past
+// starts with overlaps between agglomerates of about a radius (1.09 r in the paper's specimen,
+// more in smaller cubes; MODEL section 4; `crumble check` prints it), which its preparation
+// stage pushes apart. So an overlap may grow by half a radius past
 // the deepest one at the stage start (at least half a radius in all) before the run stops: a
 // ball sinking into another or into a wall by less than a radius per step is caught here.
 constexpr double kMaxOverlapGrowth = 0.5;

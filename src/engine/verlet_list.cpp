@@ -11,11 +11,12 @@
 namespace crumble {
 
 LinearContactParams pair_params(const Scene& s, Index i, Index j) {
+  // MODEL section 5: the stage's intra_friction inside one agglomerate, its friction between
+  // the rest, the materials' min(mu_i, mu_j) where the stage gives neither.
   double mu = std::min(s.mu[i], s.mu[j]);
-  if (s.stage_friction >= 0.0) {
-    const bool same = s.agglomerate[i] >= 0 && s.agglomerate[i] == s.agglomerate[j];
-    mu = (same && s.stage_intra_friction >= 0.0) ? s.stage_intra_friction : s.stage_friction;
-  }
+  const bool same = s.agglomerate[i] >= 0 && s.agglomerate[i] == s.agglomerate[j];
+  if (same && s.stage_intra_friction >= 0.0) mu = s.stage_intra_friction;
+  else if (s.stage_friction >= 0.0) mu = s.stage_friction;
   return {in_series(s.kn[i], s.kn[j]), in_series(s.ks[i], s.ks[j]), mu};
 }
 

@@ -125,7 +125,7 @@ Case impact(std::string name, std::string summary, std::string material, double 
                             "an elastic contact gives the speed back up to the time step's error"});
   } else {
     c.quantities.push_back({"rebound_ratio", "-", e, 0.03, false,
-                            "Tsuji's dashpot (MODEL (62)) rebounds with e to within 0.03 (Chung and Ooi's test 3)"});
+                            "Tsuji's dashpot (MODEL (62)) rebounds with e (crumble to 1e-4, Chung and Ooi's test 3); 0.03 allows other codes' forms"});
   }
   if (p.vt > 0.0) {
     c.quantities.push_back({"tangential_ratio", "-", 1.0 - mu * (1.0 + e) / std::tan(th), 1e-2, true,

@@ -46,7 +46,7 @@ inline double hertz_normal_energy(double Fn, double Un) { return 0.4 * Fn * Un; 
 // from k_old to k_new (N/m) with the overlap. A shrinking contact scales it by
 // k_new/k_old = a_new/a_old (Thornton et al. 2013, Eq. 18b); a growing one keeps it. Either way
 // the spring's energy |Fs|^2 / (2 k_t) falls or stays, and `released` (J, >= 0) is what it
-// gave up: booked as released contact energy (MODEL (60)), never created.
+// gave up: the first two terms of MODEL (60), never created (update_contact books the third).
 struct ShearRescale {
   Vec3 Fs;          // N
   double released;  // J

@@ -56,7 +56,7 @@ inline Vec3 update_contact(const ContactLaw& law, const LinearContactParams& p, 
   const V3<double> n3(n);
   const Vec3 dUs = shear_increment(n3, V3<double>(n_mid), V3<double>(V), twist, dt).vec();
   const Vec3 Fs_rot = s.active ? rotate_onto_plane(s.Fs, s.n, n, twist) : Vec3::Zero();
-  const ShearRescale held = rescale_shear(Fs_rot, s.active ? x.k_t : 0.0, k_t);  // MODEL (60)
+  const ShearRescale held = rescale_shear(Fs_rot, s.active ? x.k_t : 0.0, k_t);  // MODEL (60), first terms
   const bool dashpots = law.zeta > 0.0;
   const double Vn = V.dot(n_mid);  // m/s, > 0 separating
   double Fdn = 0.0;

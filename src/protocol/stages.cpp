@@ -155,6 +155,13 @@ std::vector<StageResult> run_stages(Simulation& sim, const SceneSpec& spec, cons
     if (fresh) run.begin();
 
     if (st.kind == StageKind::free) {
+      // Walls at the scene's velocities (MODEL section 5), also after a stage whose servo or
+      // platens moved them: the [[wall]] entries' velocity, box walls at rest.
+      if (fresh)
+        for (std::size_t k = 0; k < s.walls.size(); ++k) {
+          const Array3 v = k < spec.walls.size() ? spec.walls[k].velocity : Array3{};
+          s.walls[k].velocity = Vec3(v[0], v[1], v[2]);
+        }
       const std::int64_t n = st.steps ? *st.steps : std::max<std::int64_t>(1, std::llround(*st.duration / s.dt));
       while (p.steps_in_stage < n) {
         run.one_step(nullptr);
