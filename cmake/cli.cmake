@@ -68,6 +68,9 @@ if(CRUMBLE_TESTS)
   # validation/run_matrix.sh's job states from the folders alone (a dry run, no crumble).
   add_test(NAME run_matrix_status COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/test_run_matrix_status.sh
            ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/run-matrix-status-test)
+  # validation/size_study.sh's plan of cases (a dry run, no crumble).
+  add_test(NAME size_study_plan COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/test_size_study_plan.sh
+           ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/size-study-plan-test)
 endif()
 
 if(CRUMBLE_TESTS)

@@ -12,7 +12,8 @@
 # folders n<N>_seed<S>_<TAG> so the study's own cases stay apart. Resumable: a completed case
 # is never rerun, a case with a checkpoint continues from it (--resume), any other is run from
 # scratch.
-# The largest size runs only the seeds of --seeds-of-largest (it costs half a full case).
+# Of several sizes, the largest runs only the seeds of --seeds-of-largest (it costs half a full
+# case); a single size (--sizes 140, to compare two preparations, say) runs every --seeds.
 set -euo pipefail
 
 REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -50,6 +51,7 @@ OUT=$(realpath -m "$OUT")
 ((DRY)) || { [[ -x $CRUMBLE ]] || die "no crumble binary at '$CRUMBLE' (build it, or pass --crumble PATH)"; mkdir -p "$OUT"; }
 
 largest=$(printf '%s\n' $SIZES | sort -n | tail -n1)
+(($(wc -w <<< "$SIZES") > 1)) || largest=none
 completed() { grep -qs '"status": "completed"' "$OUT/$1/summary.json"; }
 
 for n in $SIZES; do
