@@ -777,8 +777,7 @@ def main(argv=None):
                    f"{MATRIX_STRESSES[0] / 1e3:g} kPa (Fig. 8b).\n"]
     # The scenes this folder holds runs of (the paper's first), or the paper's when it holds none:
     # a folder of small-specimen runs says what is missing of its own matrix, not the paper's.
-    present = {r.scene for r in runs if r.scene}
-    scenes = [x for x in [PAPER_SCENE] if x in present or not present] + sorted(present - {PAPER_SCENE})
+    scenes = sorted(sorted({r.scene for r in runs if r.scene}), key=lambda x: x != PAPER_SCENE) or [PAPER_SCENE]
     out += not_measured(runs, scenes)
     unknown = [r.name for r in runs if not r.scene]
     if unknown:

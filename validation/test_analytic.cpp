@@ -89,12 +89,12 @@ TEST(Analytic, BallComesToRestOnWall) {
 // unscaled one; and the ledger books the work of both loads as the kinetic energy of the
 // scaled inertia, MODEL (49) with s m and s I.
 TEST(Analytic, DensityScalingScalesTheInertiaNotTheLoads) {
-  const double r = 1e-3, g = 9.81, scale = 10.0, Ma = 1e-9;  // m, m/s^2, -, N m
+  const double r = 1e-3, g = 9.81, scale = 10.0, Ma = 1e-9, dt = 1e-6;  // m, m/s^2, -, N m, s
   const std::int64_t n = 1000;
   auto spec_with = [&](double s) {
     SceneSpec spec;
     spec.path = "<scaled>";
-    spec.run.dt = 1e-6;
+    spec.run.dt = dt;
     spec.run.gravity = {0, 0, -g};
     spec.run.local_damping = 0.0;
     spec.run.density_scaling = s;
@@ -110,7 +110,7 @@ TEST(Analytic, DensityScalingScalesTheInertiaNotTheLoads) {
   // One square root of s m / k against one of m / k: a few ulp.
   EXPECT_NEAR(critical_time_step(sim.scene) / critical_time_step(plain.scene), std::sqrt(scale), 1e-15 * std::sqrt(scale));
   for (std::int64_t k = 0; k < n; ++k) step(sim);
-  const double m = ball_mass(r), I = 0.4 * m * r * r, dt = 1e-6;
+  const double m = ball_mass(r), I = 0.4 * m * r * r;
   const double v = -double(n) * dt * g / scale, w = double(n) * dt * Ma / (scale * I);
   // n additions of one increment: n roundings of the running sum, under 1e-12 of it at n = 1000.
   report("density scaling: v after n steps, -n dt g / s [m/s]", v, sim.scene.v[0].z(), 1e-12);

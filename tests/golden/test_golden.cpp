@@ -13,6 +13,7 @@
 #include "engine/scene_build.hpp"
 #include "io/scene_toml.hpp"
 #include "protocol/stages.hpp"
+#include "support/ledger_rows.hpp"
 
 using namespace crumble;
 
@@ -153,14 +154,12 @@ TEST(Golden, BondRatioAboveBreakageIndexAtTheEnd) {
 
 TEST(Golden, LedgerClosesAtEveryRow) {
   for (const SweepRun& run : sweep()) {
-    double worst = 0.0;  // the largest |residual| / |E_boundary| over the rows
-    for (const Row& r : run.rows) {
-      if (r.E.boundary != 0.0) worst = std::max(worst, std::abs(r.E.residual() / r.E.boundary));
-      // 1e-4: ten times the largest row measured (1.0e-5 of E_boundary, mu 0.8), what the ledger's
-      // second-order residual leaves at dt_safety 0.8; 1e-12 J covers the first rows, E ~ 0.
+    // 1e-4: ten times the largest row measured (1.0e-5 of E_boundary, mu 0.8), what the ledger's
+    // second-order residual leaves at dt_safety 0.8; 1e-12 J covers the first rows, E ~ 0.
+    for (const Row& r : run.rows)
       EXPECT_LE(std::abs(r.E.residual()), 1e-4 * std::abs(r.E.boundary) + 1e-12) << "mu " << run.mu;
-    }
-    std::printf("mu %.1f: largest |residual| / |E_boundary| of a row %.3g\n", run.mu, worst);
+    std::printf("mu %.1f: largest |residual| / |E_boundary| of a row %.3g\n", run.mu,
+                test::largest_residual_ratio(run.rows));
   }
 }
 

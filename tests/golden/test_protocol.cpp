@@ -9,6 +9,7 @@
 #include "engine/scene_build.hpp"
 #include "protocol/stages.hpp"
 #include "protocol/wall_servo.hpp"
+#include "support/ledger_rows.hpp"
 #include "support/scene_builders.hpp"
 
 using namespace crumble;
@@ -126,12 +127,8 @@ TEST(Protocol, EnergyLedgerClosesWhileCrushing) {
     // largest row measured (1.6e-4 to 1.8e-4 at the two coarser steps, in the first rows, where
     // contact onset and the first breaks weigh most against a still small E_boundary); 1e-12 J
     // covers rows where both are ~0.
-    double worst = 0.0;  // the largest |residual| / |E_boundary| over the rows
-    for (const Row& row : run.rows) {
-      if (row.E.boundary != 0.0) worst = std::max(worst, std::abs(row.E.residual() / row.E.boundary));
-      EXPECT_LE(std::abs(row.E.residual()), 1e-3 * std::abs(row.E.boundary) + 1e-12);
-    }
-    std::printf("largest |residual| / |E_boundary| of a row %.3g\n", worst);
+    for (const Row& row : run.rows) EXPECT_LE(std::abs(row.E.residual()), 1e-3 * std::abs(row.E.boundary) + 1e-12);
+    std::printf("largest |residual| / |E_boundary| of a row %.3g\n", test::largest_residual_ratio(run.rows));
     residual[level] = std::abs(E.residual());
   }
   const double order[2] = {std::log2(residual[0] / residual[1]), std::log2(residual[1] / residual[2])};

@@ -42,11 +42,9 @@ TEST(StageStart, AFreeStageAfterShearingHoldsTheBoxWallsAtRest) {
   shear.platen_velocity = 0.05;
   shear.servo_max_speed = 0.5;
   shear.axial_strain = 5e-4;
-  spec.stages = {shear, free_stage(100)};
+  spec.stages = {shear};
   Simulation sim = build_simulation(spec);
-  SceneSpec shear_only = spec;
-  shear_only.stages = {shear};
-  run_stages(sim, shear_only, {});
+  run_stages(sim, spec, {});
   double moving = 0.0;  // m/s, the fastest wall at the end of shearing
   for (const Wall& W : sim.scene.walls) moving = std::max(moving, W.velocity.norm());
   ASSERT_GT(moving, 0.0) << "the walls were at rest already: the test shows nothing";

@@ -33,6 +33,9 @@ void expect_hertz_impact(const std::string& name, double overlap, double force, 
   EXPECT_NEAR(seen.duration / duration, 1.0, 5e-3) << name;
 }
 
+// J, the kinetic energy of a solid sphere of mass m (kg) and radius R (m) at speed v and spin w.
+double sphere_energy(double m, double R, double v, double w) { return 0.5 * m * v * v + 0.5 * 0.4 * m * R * R * w * w; }
+
 // The books of a finished impact close (MODEL (56)): friction, the dashpots (the shear one
 // included, MODEL (62)-(63)) and the released shear spring account for what the spheres lost.
 // The residual is O(dt^2) over 2000 steps a contact, measured up to 7e-8 of the energy the
@@ -140,7 +143,7 @@ TEST(ChungOoi, Test4ObliqueImpactInGrossSliding) {
       const double et_expected = 1.0 - mu * (1.0 + e) / std::tan(theta);
       const double w_expected = 2.5 * mu * (1.0 + e) * vn / R;
       const std::string name = std::string("test 4, ") + m.name + " at " + std::to_string(int(deg)) + " deg";
-      expect_books_close(seen, 0.5 * mass * v * v, name);
+      expect_books_close(seen, sphere_energy(mass, R, v, 0.0), name);
       report(name + ": tangential ratio v_t'/v_t", et_expected, v1.x() / vt, 1e-2);
       report(name + ": spin (rad/s)", w_expected, w1.y(), 1e-2);
       EXPECT_NEAR(v1.x() / vt / et_expected, 1.0, 1e-2) << name;
@@ -200,8 +203,7 @@ TEST(ChungOoi, Test7TwoSpinningSpheresWithoutRelativeSlip) {
     Seen seen = run_impact(build_simulation(spec), false, 20000);
     const Scene& s = seen.sim.scene;
     const std::string name = "test 7 at w = " + std::to_string(w);
-    const double m7 = sphere_mass(kAlAlloy, R);
-    expect_books_close(seen, 2.0 * (0.5 * m7 * v * v + 0.5 * 0.4 * m7 * R * R * w * w), name);
+    expect_books_close(seen, 2.0 * sphere_energy(sphere_mass(kAlAlloy, R), R, v, w), name);
     report(name + ": tangential velocity (m/s)", 0.0, s.v[0].y(), 1e-12 * w * R, false);
     report(name + ": spin (rad/s)", w, s.w[0].z(), 1e-12);
     EXPECT_NEAR(s.v[0].y(), 0.0, 1e-12 * w * R) << name;
@@ -237,7 +239,7 @@ TEST(ChungOoi, Test6SpinningSphereOnARigidPlaneInGrossSliding) {
     const double Vs = -R * w, Vs_after = v1.x() - R * w1.y();  // contact point, x (arm -R z)
     const double beta_expected = 3.5 * mu * (1.0 + e) * vn / (R * w) - 1.0;
     const std::string name = "test 6 at " + std::to_string(int(deg)) + " deg";
-    expect_books_close(seen, 0.5 * mass * vn * vn + 0.5 * 0.4 * mass * R * R * w * w, name);
+    expect_books_close(seen, sphere_energy(mass, R, vn, w), name);
     report(name + ": beta = -V_s'/V_s", beta_expected, -Vs_after / Vs, 2e-3, false);
     EXPECT_NEAR(-Vs_after / Vs, beta_expected, 2e-3) << name;
   }
