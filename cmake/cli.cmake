@@ -63,7 +63,7 @@ endif()
 
 if(CRUMBLE_TESTS)
   add_test(NAME prepared COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/test_prepared.sh ${PROJECT_SOURCE_DIR}
-           $<TARGET_FILE:crumble> ${CMAKE_BINARY_DIR}/prepared-test)
+           $<TARGET_FILE:crumble> ${CMAKE_BINARY_DIR}/prepared-test $<TARGET_FILE:bench_engine>)
   set_tests_properties(prepared PROPERTIES TIMEOUT 600)
   # validation/run_matrix.sh's job states from the folders alone (a dry run, no crumble).
   add_test(NAME run_matrix_status COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/test_run_matrix_status.sh

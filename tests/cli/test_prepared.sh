@@ -5,9 +5,11 @@
 # the preparation itself with that friction, bonds breaking during shearing. A preparation
 # stopped by SIGTERM and resumed still prepares; a run from a prepared state stopped and resumed
 # ends the same; summary.json records the prepared state's hash; mismatches are refused (exit 2).
-#   test_prepared.sh SOURCE_DIR CRUMBLE_BINARY WORK_DIR
+# With BENCH_ENGINE, its `state` mode on the prepared state runs the kernel set it is given
+# (it names the set) and every set the CPU runs ends on the same state hash.
+#   test_prepared.sh SOURCE_DIR CRUMBLE_BINARY WORK_DIR [BENCH_ENGINE]
 set -u
-src=$1; crumble=$2; work=$3
+src=$1; crumble=$2; work=$3; bench=${4:-}
 scene="$src/tests/cli/scenes/resume_triaxial.toml"
 rm -rf "$work"; mkdir -p "$work"
 fail() { echo "FAIL: $*"; exit 1; }
@@ -67,4 +69,19 @@ done
 [ $code -eq 2 ] && grep -q "not a prepared specimen" "$work/out" || fail "a plain checkpoint was taken as a prepared state ($code)"
 "$crumble" run "$scene" --resume "$work/from2" --from "$work/prep/prepared.bin" > "$work/out" 2>&1; code=$?
 [ $code -eq 2 ] || fail "--from with --resume was not refused ($code)"
+
+if [ -n "$bench" ]; then
+  hashes=""
+  for set in sse2 avx avx512; do
+    "$bench" --instruction-set=$set state "$scene" "$work/prep/prepared.bin" 20 1 > "$work/bench_$set.log" 2>&1; code=$?
+    if [ $code -ne 0 ]; then
+      grep -q "this CPU does not report it" "$work/bench_$set.log" && continue
+      fail "bench_engine state with $set failed ($code): $(tail -2 "$work/bench_$set.log")"
+    fi
+    line=$(grep '^median' "$work/bench_$set.log")
+    echo "$line" | grep -q "kernels $set)" || fail "bench_engine state asked for $set ran: $line"
+    hashes="$hashes $(echo "$line" | sed 's/.*state hash //')"
+  done
+  [ "$(echo $hashes | tr ' ' '\n' | sort -u | wc -l)" -eq 1 ] || fail "kernel sets end on different state hashes:$hashes"
+fi
 echo "prepared: all checks passed"

@@ -215,6 +215,7 @@ void time_saved_state(const std::string& scene, const std::string& file, int ste
   if (c.extras.prepared) c = read_prepared_file(file, spec);  // checked against the --set keys
   Simulation sim = std::move(c.sim);
   sim.ledger.on = spec.output.energy;
+  use_instruction_set(sim, timed_instruction_set);
   describe(sim);
   std::printf("from step %lld, stage %zu\n", (long long)sim.scene.step, c.progress.stage);
   const double per = 1e9 / (double(steps) * double(sim.scene.size()));
@@ -240,8 +241,9 @@ void time_saved_state(const std::string& scene, const std::string& file, int ste
   } catch (const Done&) {
   }
   if (cpu.empty()) return;
-  std::printf("median %.1f ns per ball-step wall, %.1f cpu (%zu repeats of %d steps), state hash %016llx\n",
-              median(wall), median(cpu), cpu.size(), steps, (unsigned long long)state_hash(sim.scene));
+  std::printf("median %.1f ns per ball-step wall, %.1f cpu (%zu repeats of %d steps, kernels %s), state hash %016llx\n",
+              median(wall), median(cpu), cpu.size(), steps, instruction_set_name(sim.instruction_set),
+              (unsigned long long)state_hash(sim.scene));
 }
 
 int arg_int(int argc, char** argv, int k, int def) { return argc > k ? std::atoi(argv[k]) : def; }
