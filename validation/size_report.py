@@ -11,7 +11,9 @@ Completed runs are copied to OUT/<run>/ (summary.json, psd.csv, history.csv.gz, 
 OUT/README.md gets the criterion, a table and OUT/size_curves.png (q, eps_v and B_b against axial
 strain, each size's seeds as a band around their mean). The table also gives what each size
 brings to shearing: the share of its bonds broken in the preparation, and of them in its first
-history row (the first 1,000 steps: the overlaps of the generated agglomerates pushing apart).
+history row (the first 1,000 steps: the overlaps of the generated agglomerates pushing apart),
+and what the golden friction sweep (tests/golden: one preparation, four frictions sheared to 10%,
+two at a time on two cores) would take at that size, from its step counts.
 --golden adds a row for the case of another scene judged the same way, the golden runs' scene
 (validation/small_matrix/s400e3_mu0.4: scenes/small_triaxial.toml, sheared to 10%).
 
@@ -36,6 +38,10 @@ NAME_RE = re.compile(r"^n(?P<n>\d+)_seed(?P<seed>\d+)$")
 TOLERANCE = 0.10
 GRID = np.arange(0.01, 0.20 + 1e-9, 0.01)
 FULL = 562
+# The sheared paper specimen on one quiet core, AVX kernels (validation/bench/README.md, medians
+# of nine rounds): the rate the golden-sweep estimate assumes; the cost per ball is about the
+# same from 1,000 to 100,000 balls.
+NS_PER_BALL_STEP = 301.0
 COLUMNS = (("q", "q (kPa)", 1e-3), ("volumetric_strain", "eps_v (%)", 100.0), ("bond_broken_ratio", "B_b (%)", 100.0))
 
 
@@ -80,6 +86,22 @@ def prep_breaks(run):
         return float("nan"), float("nan")
     first = total - run.all["bonds_intact"][iso[0]]
     return 100.0 * stage["bonds_broken"] / total, 100.0 * first / total
+
+
+def golden_minutes(run, strain=0.10):
+    """Minutes the golden sweep would take at this run's size: its preparation once, then four
+    shears to `strain` two at a time on two cores, balls x (prep steps + 2 shear steps to
+    `strain`) x NS_PER_BALL_STEP. Steps, not wall times: the runs' wall times depend on what else
+    the machine ran. NaN when the run does not reach `strain`."""
+    prep, shear = run.stage("isotropic") or {}, run.stage("shear") or {}
+    e, step = run.c["axial_strain"], run.c["step"]
+    balls = (run.summary or {}).get("balls")
+    # A stage ends within one step's strain (about 1e-7) of its target.
+    if not balls or not prep.get("steps") or e.size < 2 or e.max() < strain - 1e-6:
+        return float("nan")
+    start = step[0] - (step[1] - step[0])  # the step before the first shear row
+    to_strain = float(step[np.argmax(e >= strain - 1e-6)] - start)
+    return balls * (prep["steps"] + 2.0 * to_strain) * NS_PER_BALL_STEP * 1e-9 / 60.0
 
 
 def prep_cells(runs):
@@ -150,12 +172,17 @@ def main(argv=None):
              f"specimen's case `{os.path.basename(os.path.normpath(a.full_case))}` (peak q {full_peak / 1e3:.0f} kPa).", "",
              "| agglomerates | seeds | peak q (kPa), seed mean | peak q spread over seeds (kPa) | worst q deviation | "
              "worst eps_v deviation | worst B_b deviation | within 10% | bonds broken in preparation | "
-             "of them by the first history row |", "|---|---|---|---|---|---|---|---|---|---|"]
+             "of them by the first history row | golden sweep at this size (min) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     def row(label, runs, verdict):
         count, worst, peak, spread = verdict  # spread None: not a size of the study
         return (f"| {label} | {count} | {peak / 1e3:.0f} | {'-' if spread is None else f'{spread / 1e3:.0f}'} | "
                 + " | ".join(f"{100 * worst[c]:.1f}%" for c, _, _ in COLUMNS)
-                + f" | {'yes' if within(worst) else 'no'} | " + " | ".join(prep_cells(runs)) + " |")
+                + f" | {'yes' if within(worst) else 'no'} | " + " | ".join(prep_cells(runs)) + f" | {cost(runs)} |")
+
+    def cost(runs):
+        minutes = [golden_minutes(r) for r in runs]
+        return "-" if all(np.isnan(minutes)) else f"{np.nanmean(minutes):.0f}"
 
     smallest = next((n for n, v in verdicts.items() if within(v[1])), None)
     lines += [row(n, size_runs[n], v) for n, v in verdicts.items()]
@@ -166,14 +193,21 @@ def main(argv=None):
         reach = min(report.end(golden, "axial_strain"), report.end(full, "axial_strain"))
         lines.append(row(f"golden: {report.agglomerates(golden.scene)} in `{golden.scene}`, to {100 * reach:.0f}%",
                          [golden], judge({0: [golden]}, full)[0][:3] + (None,)))
-    lines.append(f"| {FULL} (full) | 1 | {full_peak / 1e3:.0f} | - | - | - | - | - | " + " | ".join(prep_cells([full])) + " |")
+    lines.append(f"| {FULL} (full) | 1 | {full_peak / 1e3:.0f} | - | - | - | - | - | " + " | ".join(prep_cells([full]))
+                 + f" | {cost([full])} |")
     lines += ["", f"Smallest size within 10%: {smallest if smallest else 'none of those run'}.", "",
               "A smaller cube at the same void ratio starts further from the full specimen than its "
               "shearing shows: its exo-spheres cannot use the layer next to the rigid walls, so the "
               "generated agglomerates overlap more and push apart at the first steps, breaking bonds "
-              "before any load (the last two columns). `crumble check scenes/paper_triaxial.toml --set "
+              "before any load (the bonds-broken columns). `crumble check scenes/paper_triaxial.toml --set "
               "specimen.agglomerates=N --set 'specimen.box=[E, E, E]'` (E as size_study.sh gives it) "
               "prints the exo-spheres' mean and largest overlap for each size.", "",
+              f"The last column is what the golden friction sweep (tests/golden: one preparation, four "
+              f"frictions sheared to 10%, two at a time) would take at that size on two quiet cores: "
+              f"balls x (preparation steps + 2 x shear steps to 10%) x {NS_PER_BALL_STEP:.0f} ns (the "
+              f"sheared paper specimen's cost per ball-step, validation/bench/README.md), the seeds' "
+              f"mean. On the golden row it is the sweep ctest runs, which takes about 8-10 minutes on "
+              f"a shared machine; CI runs every test within 90 minutes on two cores.", "",
               "![size curves](size_curves.png)", ""]
     with open(os.path.join(a.out, "README.md"), "w") as f:
         f.write("\n".join(lines))
