@@ -93,14 +93,14 @@ def golden_minutes(run, strain=0.10):
     shears to `strain` two at a time on two cores, balls x (prep steps + 2 shear steps to
     `strain`) x NS_PER_BALL_STEP. Steps, not wall times: the runs' wall times depend on what else
     the machine ran. NaN when the run does not reach `strain`."""
-    prep, shear = run.stage("isotropic") or {}, run.stage("shear") or {}
+    prep = run.stage("isotropic") or {}
     e, step = run.c["axial_strain"], run.c["step"]
     balls = (run.summary or {}).get("balls")
     # A stage ends within one step's strain (about 1e-7) of its target.
-    if not balls or not prep.get("steps") or e.size < 2 or e.max() < strain - 1e-6:
+    if not balls or not prep.get("steps") or e.size == 0 or e.max() < strain - 1e-6:
         return float("nan")
-    start = step[0] - (step[1] - step[0])  # the step before the first shear row
-    to_strain = float(step[np.argmax(e >= strain - 1e-6)] - start)
+    # Shearing starts where the preparation ends: history steps count from the run's first step.
+    to_strain = float(step[np.argmax(e >= strain - 1e-6)] - prep["steps"])
     return balls * (prep["steps"] + 2.0 * to_strain) * NS_PER_BALL_STEP * 1e-9 / 60.0
 
 
@@ -174,15 +174,15 @@ def main(argv=None):
              "worst eps_v deviation | worst B_b deviation | within 10% | bonds broken in preparation | "
              "of them by the first history row | golden sweep at this size (min) |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
+    def cost(runs):
+        minutes = [golden_minutes(r) for r in runs]
+        return "-" if all(np.isnan(minutes)) else f"{np.nanmean(minutes):.0f}"
+
     def row(label, runs, verdict):
         count, worst, peak, spread = verdict  # spread None: not a size of the study
         return (f"| {label} | {count} | {peak / 1e3:.0f} | {'-' if spread is None else f'{spread / 1e3:.0f}'} | "
                 + " | ".join(f"{100 * worst[c]:.1f}%" for c, _, _ in COLUMNS)
                 + f" | {'yes' if within(worst) else 'no'} | " + " | ".join(prep_cells(runs)) + f" | {cost(runs)} |")
-
-    def cost(runs):
-        minutes = [golden_minutes(r) for r in runs]
-        return "-" if all(np.isnan(minutes)) else f"{np.nanmean(minutes):.0f}"
 
     smallest = next((n for n, v in verdicts.items() if within(v[1])), None)
     lines += [row(n, size_runs[n], v) for n, v in verdicts.items()]
